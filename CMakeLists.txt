@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(Tessera VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TESSERA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TESSERA_TESTS "Build the Catch2 test suite" ON)
+option(TESSERA_BENCH "Build the Google Benchmark microbenchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(TESSERA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(glm CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# D3D11 conventions for all of GLM: left-handed, clip z in [0, w].
+add_library(tessera_glm INTERFACE)
+target_link_libraries(tessera_glm INTERFACE glm::glm)
+target_compile_definitions(tessera_glm INTERFACE GLM_FORCE_LEFT_HANDED GLM_FORCE_DEPTH_ZERO_TO_ONE
+                                                  GLM_FORCE_XYZW_ONLY)
+
+# One library per folder; dependencies point one way: raster <- pipeline <- shaders_cpp <- scene <- apps.
+function(tessera_folder_library name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  add_library(${name} STATIC ${sources})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+endfunction()
+
+tessera_folder_library(tessera_raster raster)
+target_link_libraries(tessera_raster PUBLIC tessera_glm Threads::Threads)
+
+tessera_folder_library(tessera_pipeline pipeline)
+target_link_libraries(tessera_pipeline PUBLIC tessera_raster)
+
+tessera_folder_library(tessera_shaders shaders_cpp)
+target_link_libraries(tessera_shaders PUBLIC tessera_pipeline)
+
+tessera_folder_library(tessera_scene scene)
+target_link_libraries(tessera_scene PUBLIC tessera_shaders PkgConfig::STB)
+
+file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
+add_executable(tessera ${app_sources})
+target_link_libraries(tessera PRIVATE tessera_scene CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(TESSERA_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TESSERA_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

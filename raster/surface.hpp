@@ -1,0 +1,71 @@
+// Surfaces: the memory of render targets, depth buffers and textures, in D3D11's formats.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+namespace tessera::raster {
+
+enum class Format : std::uint8_t {
+    R8_UNORM,
+    R8G8B8A8_UNORM,
+    R32_FLOAT,
+    R32G32B32A32_FLOAT,
+    D32_FLOAT,
+};
+
+std::string_view format_name(Format format);
+std::size_t bytes_per_texel(Format format);
+int channel_count(Format format);
+bool is_depth_format(Format format);
+
+/// D3D11 FLOAT -> UNORM8: NaN -> 0, clamp to [0, 1], then round to nearest.
+std::uint8_t float_to_unorm8(float value);
+inline float unorm8_to_float(std::uint8_t value) { return float(value) * (1.0f / 255.0f); }
+
+/// The largest width or height of a surface (D3D11_REQ_TEXTURE2D_U_OR_V_DIMENSION).
+inline constexpr int max_surface_dimension = 16384;
+
+/// One 2D image of texels in one format, rows top to bottom, tightly packed.
+/// Texel values are read and written as vec4 in D3D11's conventions: missing channels read
+/// as 0 for colour and 1 for alpha; a depth surface holds its value in x.
+class Surface {
+public:
+    Surface() = default;
+    /// Throws std::invalid_argument for a zero, negative or too large size.
+    Surface(int width, int height, Format format);
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    Format format() const { return format_; }
+    bool empty() const { return width_ == 0; }
+
+    glm::vec4 load(int x, int y) const;
+    void store(int x, int y, const glm::vec4& value);
+    void clear(const glm::vec4& value);
+
+    float load_depth(int x, int y) const { return reinterpret_cast<const float*>(data_.data())[index(x, y)]; }
+    void store_depth(int x, int y, float depth) { reinterpret_cast<float*>(data_.data())[index(x, y)] = depth; }
+
+    std::span<std::byte> bytes() { return data_; }
+    std::span<const std::byte> bytes() const { return data_; }
+    std::byte* texel_address(int x, int y) { return data_.data() + index(x, y) * bytes_per_texel(format_); }
+    const std::byte* texel_address(int x, int y) const {
+        return data_.data() + index(x, y) * bytes_per_texel(format_);
+    }
+
+private:
+    std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width_) + std::size_t(x); }
+
+    int width_ = 0;
+    int height_ = 0;
+    Format format_ = Format::R8G8B8A8_UNORM;
+    std::vector<std::byte> data_;
+};
+
+}  // namespace tessera::raster
