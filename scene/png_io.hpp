@@ -1,0 +1,34 @@
+// PNG in and out for the scene's textures and the rendered frames (stb_image / stb_image_write).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace tessera::scene {
+
+/// An 8-bit image: `channels` bytes per pixel (1 grey, 2 grey+alpha, 3 RGB, 4 RGBA),
+/// rows top to bottom, tightly packed (pixels.size() == width * height * channels).
+struct Image8 {
+    int width = 0, height = 0, channels = 0;
+    std::vector<std::uint8_t> pixels;
+
+    bool operator==(const Image8&) const = default;
+};
+
+/// Loads an 8-bit PNG whose channel count must be exactly `required_channels` (1..4).
+/// Throws std::runtime_error naming the file when it is missing, unreadable, not a PNG,
+/// corrupt, 16 bits per channel, or has another channel count (the message says which count was
+/// found, e.g. a grey PNG where RGB is required). Throws std::invalid_argument for a
+/// `required_channels` outside 1..4.
+Image8 load_png(const std::filesystem::path& file, int required_channels);
+
+/// Throws std::runtime_error naming `file` and both sizes when `image` is not `width` x `height`.
+void check_size(const Image8& image, int width, int height, const std::filesystem::path& file);
+
+/// Writes `image` as a PNG (stb's encoder, compression level 8). Throws std::invalid_argument
+/// naming the file for an inconsistent image (zero size, channels outside 1..4, wrong pixel
+/// count) and std::runtime_error naming the file when it cannot be encoded or written.
+void save_png(const std::filesystem::path& file, const Image8& image);
+
+}  // namespace tessera::scene
