@@ -33,23 +33,24 @@ target_compile_definitions(tessera_glm INTERFACE GLM_FORCE_LEFT_HANDED GLM_FORCE
                                                   GLM_FORCE_XYZW_ONLY)
 
 # One library per folder; dependencies point one way: raster <- pipeline <- shaders_cpp <- scene <- apps.
+# A folder of headers only becomes an interface library.
 function(tessera_folder_library name folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
-  add_library(${name} STATIC ${sources})
-  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  if(sources)
+    add_library(${name} STATIC ${sources})
+    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PUBLIC ${ARGN})
+  else()
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} INTERFACE ${ARGN})
+  endif()
 endfunction()
 
-tessera_folder_library(tessera_raster raster)
-target_link_libraries(tessera_raster PUBLIC tessera_glm Threads::Threads)
-
-tessera_folder_library(tessera_pipeline pipeline)
-target_link_libraries(tessera_pipeline PUBLIC tessera_raster)
-
-tessera_folder_library(tessera_shaders shaders_cpp)
-target_link_libraries(tessera_shaders PUBLIC tessera_pipeline)
-
-tessera_folder_library(tessera_scene scene)
-target_link_libraries(tessera_scene PUBLIC tessera_shaders PkgConfig::STB)
+tessera_folder_library(tessera_raster raster tessera_glm Threads::Threads)
+tessera_folder_library(tessera_pipeline pipeline tessera_raster)
+tessera_folder_library(tessera_shaders shaders_cpp tessera_pipeline)
+tessera_folder_library(tessera_scene scene tessera_shaders PkgConfig::STB)
 
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(tessera ${app_sources})

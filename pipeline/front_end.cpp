@@ -1,0 +1,45 @@
+#include "pipeline/front_end.hpp"
+
+namespace tessera::pipeline {
+
+raster::ScreenVertex project(const float* p, const raster::Viewport& vp) {
+    const float inv_w = 1.0f / p[3];
+    const float nx = p[0] * inv_w, ny = p[1] * inv_w, nz = p[2] * inv_w;
+    return {vp.top_left_x + (nx + 1.0f) * 0.5f * vp.width, vp.top_left_y + (1.0f - ny) * 0.5f * vp.height,
+            vp.min_depth + nz * (vp.max_depth - vp.min_depth), inv_w};
+}
+
+void clip_and_setup(std::span<const float* const> vertices, int stride, std::uint32_t primitive_id,
+                    const raster::Viewport& viewport, const raster::GuardBand& band, raster::ClipBuffer& scratch,
+                    raster::PrimitiveBuffer& out, FrontEndCounters& counters) {
+    for (const float* v : vertices) {
+        if (raster::has_non_finite_position(v)) {
+            ++counters.non_finite;
+            return;
+        }
+    }
+    const int n = raster::clip_primitive(vertices, stride, band, scratch);
+    if (n == 0) {
+        ++counters.clipped_away;
+        return;
+    }
+    raster::ScreenVertex screen[raster::max_clipped_vertices];
+    for (int i = 0; i < n; ++i) screen[i] = project(scratch.vertex(i), viewport);
+    const auto attributes = [&](int i) { return scratch.vertex(i) + 4; };
+    if (vertices.size() == 1) {
+        out.add_point(screen[0], attributes(0), primitive_id);
+    } else if (vertices.size() == 2) {
+        const raster::ScreenVertex v[2] = {screen[0], screen[1]};
+        const float* const a[2] = {attributes(0), attributes(1)};
+        out.add_line(v, a, primitive_id);
+    } else {
+        for (int i = 1; i + 1 < n; ++i) {
+            const raster::ScreenVertex v[3] = {screen[0], screen[i], screen[i + 1]};
+            const float* const a[3] = {attributes(0), attributes(i), attributes(i + 1)};
+            const unsigned outline = (i == 1 ? 1u : 0u) | 2u | (i + 2 == n ? 4u : 0u);
+            out.add_triangle(v, a, primitive_id, outline);
+        }
+    }
+}
+
+}  // namespace tessera::pipeline

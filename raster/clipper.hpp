@@ -1,0 +1,43 @@
+// Clipping in homogeneous space: against 0 <= z <= w always, against x and y only beyond the
+// guard band, so that snapped coordinates stay inside the fixed-point range.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "raster/state.hpp"
+
+namespace tessera::raster {
+
+/// A vertex is a position (x, y, z, w) followed by its attributes: at most D3D11's 32 vec4
+/// output registers.
+inline constexpr int max_vertex_floats = 128;
+/// A triangle clipped by 7 planes has at most 3 + 7 vertices.
+inline constexpr int max_clipped_vertices = 10;
+
+/// Where x and y get clipped, as multiples of w: beyond these the snapped screen coordinates
+/// would leave the fixed-point range.
+struct GuardBand {
+    float x_min = -1.0f, x_max = 1.0f, y_min = -1.0f, y_max = 1.0f;
+};
+GuardBand guard_band(const Viewport& viewport);
+
+/// Room for one clipped polygon, reused across primitives so that clipping never allocates.
+struct ClipBuffer {
+    std::array<float, max_clipped_vertices * max_vertex_floats> floats;
+    float* vertex(int i) { return floats.data() + std::size_t(i) * max_vertex_floats; }
+    const float* vertex(int i) const { return floats.data() + std::size_t(i) * max_vertex_floats; }
+};
+
+/// True when any of a vertex's position components is NaN or infinite.
+bool has_non_finite_position(const float* vertex);
+
+/// Clips a point (1), line (2) or triangle (3) whose vertices are `stride` floats each (position
+/// first). Writes the clipped polygon (or segment, or point) to out and returns its vertex count:
+/// 0 when nothing is left. Every attribute is interpolated with the position. A new vertex on a
+/// clipped edge is computed from the edge's inside end towards its outside end, so that the two
+/// triangles sharing an edge get the same vertex and no crack.
+int clip_primitive(std::span<const float* const> vertices, int stride, const GuardBand& band, ClipBuffer& out);
+
+}  // namespace tessera::raster

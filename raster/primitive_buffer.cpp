@@ -1,0 +1,113 @@
+#include "raster/primitive_buffer.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace tessera::raster {
+
+void PrimitiveBuffer::reset(int attribute_count, const Rect& clip, const RasterizerState& state) {
+    attribute_count_ = attribute_count;
+    clip_ = clip;
+    state_ = state;
+    if (state.scissor_enable) clip_ = intersect(clip_, state.scissor);
+    primitives_.clear();
+    planes_.clear();
+    stats_ = {};
+}
+
+void PrimitiveBuffer::push(PrimitiveSetup s, const ScreenVertex* v, const float* const* attributes, int count,
+                           std::uint32_t primitive_id) {
+    s.primitive_id = primitive_id;
+    s.attributes = std::uint32_t(planes_.size());
+    const auto plane = [&](float f0, float f1, float f2) {
+        planes_.push_back(f0);
+        planes_.push_back(count > 1 ? f1 - f0 : 0.0f);
+        planes_.push_back(count > 2 ? f2 - f0 : 0.0f);
+    };
+    const ScreenVertex& v1 = v[count > 1 ? 1 : 0];
+    const ScreenVertex& v2 = v[count > 2 ? 2 : 0];
+    plane(v[0].z, v1.z, v2.z);
+    plane(v[0].inv_w, v1.inv_w, v2.inv_w);
+    const float* a1 = attributes[count > 1 ? 1 : 0];
+    const float* a2 = attributes[count > 2 ? 2 : 0];
+    for (int k = 0; k < attribute_count_; ++k) {
+        plane(attributes[0][k] * v[0].inv_w, a1[k] * v1.inv_w, a2[k] * v2.inv_w);
+    }
+    primitives_.push_back(s);
+}
+
+void PrimitiveBuffer::add_triangle(const ScreenVertex (&v)[3], const float* const (&attributes)[3],
+                                   std::uint32_t primitive_id, unsigned edge_mask) {
+    const std::int64_t area2 = snapped_area2(v[0], v[1], v[2]);
+    if (area2 == 0) {
+        ++stats_.culled;
+        return;
+    }
+    const bool clockwise = area2 > 0;
+    const bool front = clockwise != state_.front_counter_clockwise;
+    if ((state_.cull == CullMode::Back && !front) || (state_.cull == CullMode::Front && front)) {
+        ++stats_.culled;
+        return;
+    }
+    if (state_.fill == FillMode::Wireframe) {
+        for (int e = 0; e < 3; ++e) {
+            if (!(edge_mask & (1u << e))) continue;
+            const int i = e, j = (e + 1) % 3;
+            const ScreenVertex edge[2] = {v[i], v[j]};
+            const float* const edge_attributes[2] = {attributes[i], attributes[j]};
+            add_line(edge, edge_attributes, primitive_id);
+        }
+        return;
+    }
+    if (auto s = setup_triangle(v[0], v[1], v[2], clip_, front)) {
+        ++stats_.triangles;
+        push(*s, v, attributes, 3, primitive_id);
+    }
+}
+
+void PrimitiveBuffer::add_line(const ScreenVertex (&v)[2], const float* const (&attributes)[2],
+                               std::uint32_t primitive_id) {
+    if (auto s = setup_line(v[0], v[1], clip_)) {
+        ++stats_.lines;
+        push(*s, v, attributes, 2, primitive_id);
+    }
+}
+
+void PrimitiveBuffer::add_point(const ScreenVertex& v, const float* attributes, std::uint32_t primitive_id) {
+    if (auto s = setup_point(v, clip_)) {
+        ++stats_.points;
+        const float* const a[1] = {attributes};
+        push(*s, &v, a, 1, primitive_id);
+    }
+}
+
+void TileBins::bin(const PrimitiveBuffer& buffer, int width, int height, int tile_size) {
+    if (tile_size < 2 || tile_size % 2 != 0) {
+        throw std::invalid_argument("tile size " + std::to_string(tile_size) + ": must be even and at least 2");
+    }
+    tile_size_ = tile_size;
+    width_ = width;
+    height_ = height;
+    tiles_x_ = (width + tile_size - 1) / tile_size;
+    tiles_y_ = (height + tile_size - 1) / tile_size;
+    bins_.resize(std::size_t(tiles_x_) * std::size_t(tiles_y_));
+    for (auto& b : bins_) b.clear();
+    const auto prims = buffer.primitives();
+    for (std::uint32_t i = 0; i < prims.size(); ++i) {
+        const Rect& r = prims[i].bounds;
+        const int tx0 = r.left / tile_size, tx1 = (r.right - 1) / tile_size;
+        const int ty0 = r.top / tile_size, ty1 = (r.bottom - 1) / tile_size;
+        for (int ty = ty0; ty <= ty1; ++ty) {
+            for (int tx = tx0; tx <= tx1; ++tx) bins_[std::size_t(ty * tiles_x_ + tx)].push_back(i);
+        }
+    }
+}
+
+Rect TileBins::tile_rect(int t) const {
+    const int tx = t % tiles_x_, ty = t / tiles_x_;
+    return {tx * tile_size_, ty * tile_size_, std::min((tx + 1) * tile_size_, width_),
+            std::min((ty + 1) * tile_size_, height_)};
+}
+
+}  // namespace tessera::raster

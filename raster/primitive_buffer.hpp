@@ -1,0 +1,67 @@
+// The per-draw arena of set-up primitives and their interpolation planes, and the bins that
+// sort them into screen tiles. Reused across draws, so a steady-state frame allocates nothing.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "raster/primitive_setup.hpp"
+#include "raster/state.hpp"
+
+namespace tessera::raster {
+
+/// Counts of what the back end received and what it kept.
+struct SetupStats {
+    std::uint64_t triangles = 0, lines = 0, points = 0;  ///< set up for rasterization
+    std::uint64_t culled = 0;                            ///< by facing or zero area
+};
+
+/// Each primitive owns (2 + attributes) planes of 3 floats: value at vertex 0 and its changes
+/// towards vertices 1 and 2, for z, 1/w and every attribute divided by w. A value at a sample is
+/// plane[0] + l1 * plane[1] + l2 * plane[2].
+class PrimitiveBuffer {
+public:
+    /// Starts a draw: attribute_count floats per vertex after the position.
+    void reset(int attribute_count, const Rect& clip, const RasterizerState& state);
+
+    /// Culls by facing, then sets up a triangle, or in wireframe its edges as lines: those of
+    /// edge_mask (bit e: v[e] to v[e + 1]), so that a clipped polygon's fan shows only its outline.
+    void add_triangle(const ScreenVertex (&v)[3], const float* const (&attributes)[3], std::uint32_t primitive_id,
+                      unsigned edge_mask = 7);
+    void add_line(const ScreenVertex (&v)[2], const float* const (&attributes)[2], std::uint32_t primitive_id);
+    void add_point(const ScreenVertex& v, const float* attributes, std::uint32_t primitive_id);
+
+    int attribute_count() const { return attribute_count_; }
+    std::span<const PrimitiveSetup> primitives() const { return primitives_; }
+    const float* planes(const PrimitiveSetup& p) const { return planes_.data() + p.attributes; }
+    const SetupStats& stats() const { return stats_; }
+
+private:
+    void push(PrimitiveSetup setup, const ScreenVertex* v, const float* const* attributes, int count,
+              std::uint32_t primitive_id);
+
+    int attribute_count_ = 0;
+    Rect clip_{};
+    RasterizerState state_{};
+    std::vector<PrimitiveSetup> primitives_;
+    std::vector<float> planes_;
+    SetupStats stats_{};
+};
+
+/// Screen tiles and, per tile, the primitives that may touch it in submission order.
+class TileBins {
+public:
+    static constexpr int default_tile_size = 64;
+
+    void bin(const PrimitiveBuffer& buffer, int width, int height, int tile_size = default_tile_size);
+    int tile_count() const { return tiles_x_ * tiles_y_; }
+    Rect tile_rect(int tile) const;
+    std::span<const std::uint32_t> tile(int t) const { return bins_[std::size_t(t)]; }
+
+private:
+    int tiles_x_ = 0, tiles_y_ = 0, tile_size_ = default_tile_size, width_ = 0, height_ = 0;
+    std::vector<std::vector<std::uint32_t>> bins_;
+};
+
+}  // namespace tessera::raster

@@ -1,0 +1,54 @@
+// Setup: a primitive in screen space becomes fixed-point edge functions and a pixel bound,
+// computed once per primitive, read by every tile it touches.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+
+#include "raster/state.hpp"
+
+namespace tessera::raster {
+
+/// A vertex after the divide by w and the viewport transform.
+struct ScreenVertex {
+    float x = 0.0f;      ///< pixels, right
+    float y = 0.0f;      ///< pixels, down
+    float z = 0.0f;      ///< depth after the viewport's MinDepth/MaxDepth mapping
+    float inv_w = 1.0f;  ///< 1 / clip-space w, for perspective-correct interpolation
+};
+
+enum class PrimitiveKind : std::uint8_t { Triangle, Line, Point };
+
+/// What the rasterizer needs of one primitive. Triangles: edge i is opposite vertex i,
+/// E_i(p) = a_i * px + b_i * py + c_i at a 16.8 fixed-point sample position, oriented so that
+/// the inside is positive; a sample is covered when E_i > threshold_i for all three, where the
+/// threshold (-1 or 0) applies the top-left rule. Lines keep their snapped end points.
+struct PrimitiveSetup {
+    PrimitiveKind kind = PrimitiveKind::Triangle;
+    bool front_face = true;
+    bool x_major = true;                ///< lines: |dx| >= |dy|
+    Rect bounds{};                      ///< pixels that may be covered (right, bottom exclusive)
+    std::array<std::int64_t, 3> a{}, b{}, c{}, threshold{};
+    float inv_area2 = 0.0f;             ///< triangles: 1 / (2 * area) in fixed-point units
+    std::int64_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< lines and points: snapped end points
+    float inv_length2 = 0.0f;           ///< lines: 1 / |end - start|^2 in fixed-point units
+    std::uint32_t attributes = 0;       ///< offset of this primitive's interpolation planes
+    std::uint32_t primitive_id = 0;
+};
+
+/// Twice the signed area of a snapped triangle in 16.8 units: positive when clockwise on screen.
+std::int64_t snapped_area2(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2);
+
+/// Sets up a triangle; nullopt when it has zero area after snapping or covers no pixel of clip.
+/// The caller has culled by facing already; front_face is recorded for SV_IsFrontFace.
+std::optional<PrimitiveSetup> setup_triangle(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2,
+                                             const Rect& clip, bool front_face);
+
+/// Sets up an aliased line (D3D11's diamond-exit rule); nullopt when it covers nothing of clip.
+std::optional<PrimitiveSetup> setup_line(const ScreenVertex& v0, const ScreenVertex& v1, const Rect& clip);
+
+/// Sets up a point: a one-pixel square centred on the vertex, rasterized by the triangle rules.
+std::optional<PrimitiveSetup> setup_point(const ScreenVertex& v, const Rect& clip);
+
+}  // namespace tessera::raster

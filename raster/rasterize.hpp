@@ -1,0 +1,176 @@
+// Coverage: which pixel centres of a clip rectangle (a tile, in the end) a set-up primitive
+// covers, handed to a sink as 2 x 2 quads with the barycentric weights of every lane.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+
+#include "raster/fixed_point.hpp"
+#include "raster/primitive_setup.hpp"
+
+namespace tessera::raster {
+
+/// Lanes of a quad: 0 (x, y), 1 (x + 1, y), 2 (x, y + 1), 3 (x + 1, y + 1). Uncovered lanes are
+/// helpers: their weights are extrapolated, so that differences across the quad are derivatives.
+struct QuadFragment {
+    int x = 0;  ///< even
+    int y = 0;  ///< even
+    unsigned mask = 0;
+    std::array<float, 4> l1{};  ///< weight of vertex 1 at each lane's centre
+    std::array<float, 4> l2{};  ///< weight of vertex 2 (vertex 0's is 1 - l1 - l2)
+};
+
+namespace detail {
+
+inline unsigned rect_lane_mask(const Rect& r, int qx, int qy) {
+    unsigned mask = 0;
+    for (int lane = 0; lane < 4; ++lane) {
+        const int x = qx + (lane & 1), y = qy + (lane >> 1);
+        if (x >= r.left && x < r.right && y >= r.top && y < r.bottom) mask |= 1u << lane;
+    }
+    return mask;
+}
+
+/// A bound on t of a segment's parameter, as the fraction num / den (den > 0).
+struct TBound {
+    std::int64_t num, den;
+    bool strict;
+};
+
+/// Keeps the part of [lo, hi] where k0 + t * k1 > 0 (strict) or >= 0; false when it is empty.
+inline bool constrain(TBound& lo, TBound& hi, std::int64_t k0, std::int64_t k1, bool strict) {
+    if (k1 == 0) return strict ? k0 > 0 : k0 >= 0;
+    if (k1 > 0) {  // t > -k0 / k1
+        const TBound b{-k0, k1, strict};
+        const std::int64_t l = b.num * lo.den, r = lo.num * b.den;
+        if (l > r) lo = b;
+        else if (l == r) lo.strict = lo.strict || strict;
+    } else {  // t < k0 / -k1
+        const TBound b{k0, -k1, strict};
+        const std::int64_t l = b.num * hi.den, r = hi.num * b.den;
+        if (l < r) hi = b;
+        else if (l == r) hi.strict = hi.strict || strict;
+    }
+    return true;
+}
+
+/// D3D11's diamond-exit rule (3.4.3): the line covers pixel (i, j) when it leaves the pixel's
+/// diamond |dx| + |dy| < 1/2 around the centre, counting the diamond's lower-left and
+/// lower-right edges and bottom corner as inside (y down), and for y-major lines its right
+/// corner too. A line that ends inside the diamond does not leave it.
+inline bool line_exits_diamond(const PrimitiveSetup& s, int i, int j) {
+    const std::int64_t cx = pixel_centre(i), cy = pixel_centre(j), h = subpixel_half;
+    // Rotated coordinates: the diamond is the square -h < u <= h, -h <= v < h.
+    const std::int64_t u0 = (s.x0 - cx) + (s.y0 - cy), v0 = (s.x0 - cx) - (s.y0 - cy);
+    const std::int64_t dx = s.x1 - s.x0, dy = s.y1 - s.y0;
+    const std::int64_t du = dx + dy, dv = dx - dy;
+    const std::int64_t ue = u0 + du, ve = v0 + dv;
+    const bool corner_counts = !s.x_major;
+    const auto inside = [&](std::int64_t u, std::int64_t v) {
+        return (u > -h && u <= h && v >= -h && v < h) || (corner_counts && u == h && v == h);
+    };
+    if (inside(ue, ve)) return false;
+
+    TBound lo{0, 1, false}, hi{1, 1, false};
+    bool hit = constrain(lo, hi, u0 + h, du, true) && constrain(lo, hi, h - u0, -du, false) &&
+               constrain(lo, hi, v0 + h, dv, false) && constrain(lo, hi, h - v0, -dv, true);
+    if (hit) {
+        const std::int64_t l = lo.num * hi.den, r = hi.num * lo.den;
+        hit = l < r || (l == r && !lo.strict && !hi.strict);
+    }
+    if (!hit && corner_counts) {  // the right corner (cx + h, cy) on the segment
+        const std::int64_t rx = cx + h - s.x0, ry = cy - s.y0;
+        const std::int64_t along = rx * dx + ry * dy;
+        hit = rx * dy - ry * dx == 0 && along >= 0 && along <= dx * dx + dy * dy;
+    }
+    return hit;
+}
+
+template <class Sink>
+void emit_single(const PrimitiveSetup& s, int x, int y, Sink& sink) {
+    QuadFragment q;
+    q.x = x & ~1;
+    q.y = y & ~1;
+    q.mask = 1u << ((x & 1) | ((y & 1) << 1));
+    if (s.kind == PrimitiveKind::Line) {
+        // Weight of the end point: the lane centre projected onto the line.
+        const std::int64_t dx = s.x1 - s.x0, dy = s.y1 - s.y0;
+        for (int lane = 0; lane < 4; ++lane) {
+            const std::int64_t px = pixel_centre(q.x + (lane & 1)) - s.x0;
+            const std::int64_t py = pixel_centre(q.y + (lane >> 1)) - s.y0;
+            q.l1[lane] = float(px * dx + py * dy) * s.inv_length2;
+        }
+    }
+    sink(q);
+}
+
+template <class Sink>
+void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
+    const int qx0 = r.left & ~1, qy0 = r.top & ~1;
+    for (int qy = qy0; qy < r.bottom; qy += 2) {
+        for (int qx = qx0; qx < r.right; qx += 2) {
+            std::array<std::array<std::int64_t, 4>, 3> e;
+            unsigned mask = 0;
+            for (int lane = 0; lane < 4; ++lane) {
+                const std::int64_t px = pixel_centre(qx + (lane & 1)), py = pixel_centre(qy + (lane >> 1));
+                bool in = true;
+                for (int i = 0; i < 3; ++i) {
+                    e[i][lane] = s.a[i] * px + s.b[i] * py + s.c[i];
+                    in = in && e[i][lane] > s.threshold[i];
+                }
+                mask |= unsigned(in) << lane;
+            }
+            mask &= rect_lane_mask(r, qx, qy);
+            if (mask == 0) continue;
+            QuadFragment q;
+            q.x = qx;
+            q.y = qy;
+            q.mask = mask;
+            for (int lane = 0; lane < 4; ++lane) {
+                q.l1[lane] = float(e[1][lane]) * s.inv_area2;
+                q.l2[lane] = float(e[2][lane]) * s.inv_area2;
+            }
+            sink(q);
+        }
+    }
+}
+
+template <class Sink>
+void rasterize_line(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
+    const std::int64_t dx = s.x1 - s.x0, dy = s.y1 - s.y0;
+    if (s.x_major) {
+        for (int i = r.left; i < r.right; ++i) {
+            const std::int64_t yc = s.y0 + (pixel_centre(i) - s.x0) * dy / dx;
+            const int j0 = int(floor_div(yc, subpixel_one));
+            for (int j = std::max(j0 - 2, r.top); j <= std::min(j0 + 2, r.bottom - 1); ++j) {
+                if (line_exits_diamond(s, i, j)) emit_single(s, i, j, sink);
+            }
+        }
+    } else {
+        for (int j = r.top; j < r.bottom; ++j) {
+            const std::int64_t xc = s.x0 + (pixel_centre(j) - s.y0) * dx / dy;
+            const int i0 = int(floor_div(xc, subpixel_one));
+            for (int i = std::max(i0 - 2, r.left); i <= std::min(i0 + 2, r.right - 1); ++i) {
+                if (line_exits_diamond(s, i, j)) emit_single(s, i, j, sink);
+            }
+        }
+    }
+}
+
+}  // namespace detail
+
+/// Calls sink(const QuadFragment&) for every quad of clip that the primitive covers, in raster
+/// order (rows of quads top to bottom, left to right; lines along their major axis).
+template <class Sink>
+void rasterize(const PrimitiveSetup& s, const Rect& clip, Sink&& sink) {
+    const Rect r = intersect(s.bounds, clip);
+    if (r.empty()) return;
+    switch (s.kind) {
+    case PrimitiveKind::Triangle: detail::rasterize_triangle(s, r, sink); break;
+    case PrimitiveKind::Line: detail::rasterize_line(s, r, sink); break;
+    case PrimitiveKind::Point: detail::emit_single(s, r.left, r.top, sink); break;
+    }
+}
+
+}  // namespace tessera::raster
