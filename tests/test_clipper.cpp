@@ -1,0 +1,153 @@
+// Clipping in homogeneous space: near and far planes, behind the camera, the guard band.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "raster/clipper.hpp"
+#include "raster_harness.hpp"
+
+using namespace tessera;
+
+namespace {
+
+struct Attr {
+    glm::vec4 position;
+    float value;
+};
+
+struct CheckShader {
+    std::vector<Attr>* out;
+    Attr vertex(const Attr& v) const { return v; }
+    glm::vec4 pixel(const Attr& in) const {
+        out->push_back(in);
+        return glm::vec4(1.0f);
+    }
+};
+
+std::vector<Attr> draw(const std::vector<Attr>& tri, pipeline::DrawStats* stats = nullptr) {
+    raster::Surface target(64, 64, raster::Format::R8G8B8A8_UNORM);
+    pipeline::RenderTargets targets;
+    targets.color[0] = &target;
+    pipeline::PipelineState state;
+    state.viewport = pipeline::full_viewport(64, 64);
+    state.rasterizer.cull = raster::CullMode::None;
+    state.depth.enable = false;
+    std::vector<Attr> samples;
+    pipeline::Renderer renderer;
+    const auto s = renderer.draw(CheckShader{&samples}, std::span<const Attr>(tri), state, targets);
+    if (stats) *stats = s;
+    return samples;
+}
+
+}  // namespace
+
+TEST_CASE("clip_primitive keeps the inside and interpolates every attribute", "[clip]") {
+    raster::GuardBand band;
+    band.x_min = band.y_min = -10.0f;
+    band.x_max = band.y_max = 10.0f;
+    raster::ClipBuffer out;
+    // z from -1 to 1 along x: the near plane z = 0 cuts the triangle's edges at their middles.
+    const float a[5] = {-0.5f, 0.0f, -1.0f, 1.0f, 0.0f};
+    const float b[5] = {0.5f, 0.0f, 1.0f, 1.0f, 10.0f};
+    const float c[5] = {0.5f, 0.5f, 1.0f, 1.0f, 20.0f};
+    const float* tri[3] = {a, b, c};
+    const int n = raster::clip_primitive(tri, 5, band, out);
+    REQUIRE(n == 4);
+    for (int i = 0; i < n; ++i) CHECK(out.vertex(i)[2] >= 0.0f);
+    // The vertex on edge a-b at z = 0: halfway, value 5, x 0.
+    bool found = false;
+    for (int i = 0; i < n; ++i) {
+        const float* v = out.vertex(i);
+        if (v[2] == 0.0f && v[1] == 0.0f) {
+            CHECK(v[0] == Approx(0.0f).margin(1e-6));
+            CHECK(v[4] == Approx(5.0f));
+            found = true;
+        }
+    }
+    CHECK(found);
+    // A line across the far plane keeps its inside part, in order.
+    const float l0[5] = {0.0f, 0.0f, 0.5f, 1.0f, 0.0f};
+    const float l1[5] = {0.0f, 0.0f, 1.5f, 1.0f, 1.0f};
+    const float* line[2] = {l0, l1};
+    REQUIRE(raster::clip_primitive(line, 5, band, out) == 2);
+    CHECK(out.vertex(0)[2] == 0.5f);
+    CHECK(out.vertex(1)[2] == Approx(1.0f));
+    CHECK(out.vertex(1)[4] == Approx(0.5f));
+}
+
+TEST_CASE("shared clipped edges produce the same vertex from both sides", "[clip]") {
+    raster::GuardBand band{-10, 10, -10, 10};
+    raster::ClipBuffer out1, out2;
+    const float p[4] = {0.1f, 0.3f, -0.7f, 1.3f};
+    const float q[4] = {0.9f, -0.2f, 0.8f, 2.1f};
+    const float r[4] = {0.4f, 0.9f, 0.5f, 1.1f};
+    const float s[4] = {-0.4f, 0.2f, 0.6f, 1.7f};
+    const float* t1[3] = {p, q, r};
+    const float* t2[3] = {q, p, s};  // shares edge p-q, in the other direction
+    const int n1 = raster::clip_primitive(t1, 4, band, out1), n2 = raster::clip_primitive(t2, 4, band, out2);
+    int shared = 0;
+    for (int i = 0; i < n1; ++i) {
+        for (int j = 0; j < n2; ++j) {
+            if (out1.vertex(i)[2] == 0.0f && out2.vertex(j)[2] == 0.0f &&
+                std::memcmp(out1.vertex(i), out2.vertex(j), 4 * sizeof(float)) == 0) {
+                ++shared;
+            }
+        }
+    }
+    // Each has two new vertices on the near plane; exactly the one on p-q is bit-identical.
+    CHECK(shared == 1);
+}
+
+TEST_CASE("triangles across the near plane, behind the camera and across the far plane", "[clip]") {
+    const glm::mat4 proj = glm::perspective(glm::radians(90.0f), 1.0f, 1.0f, 10.0f);
+    const auto at = [&](glm::vec3 p, float value) { return Attr{proj * glm::vec4(p, 1.0f), value}; };
+
+    SECTION("across the near plane: only the part in front is drawn, no NaN") {
+        // A floor triangle from behind the camera (z = -5) to in front (z = 8).
+        const std::vector<Attr> tri{at({-3, -1, -5}, 0.0f), at({3, -1, -5}, 0.0f), at({0, -1, 8}, 13.0f)};
+        pipeline::DrawStats stats;
+        const auto samples = draw(tri, &stats);
+        REQUIRE(!samples.empty());
+        for (const Attr& a : samples) {
+            REQUIRE(std::isfinite(a.value));
+            CHECK(a.position.z >= 0.0f);
+            CHECK(a.position.z <= 1.0f);
+            CHECK(a.position.w >= 1.0f - 1e-4f);  // nothing nearer than the near plane
+            // value = z_world + 5 along the floor, so in front of the near plane at least 6.
+            CHECK(a.value >= 6.0f - 1e-3f);
+            CHECK(a.value <= 13.0f + 1e-3f);
+        }
+    }
+    SECTION("wholly behind the camera: nothing") {
+        const std::vector<Attr> tri{at({-3, -1, -5}, 0), at({3, -1, -5}, 0), at({0, 1, -2}, 0)};
+        pipeline::DrawStats stats;
+        CHECK(draw(tri, &stats).empty());
+        CHECK(stats.clipped_away == 1);
+    }
+    SECTION("w = 0 and negative w mixed: no NaN") {
+        const std::vector<Attr> tri{{{0.0f, 0.0f, 0.0f, 0.0f}, 1.0f}, {{1.0f, 1.0f, -1.0f, -1.0f}, 2.0f},
+                                    {{0.5f, -0.5f, 0.5f, 1.0f}, 3.0f}};
+        for (const Attr& a : draw(tri)) REQUIRE(std::isfinite(a.value));
+    }
+    SECTION("across the far plane: depth never exceeds 1") {
+        const std::vector<Attr> tri{at({-2, -1, 5}, 0), at({2, -1, 5}, 0), at({0, -1, 30}, 0)};
+        const auto samples = draw(tri);
+        REQUIRE(!samples.empty());
+        for (const Attr& a : samples) CHECK(a.position.z <= 1.0f);
+    }
+}
+
+TEST_CASE("NaN or infinite positions drop the primitive", "[clip]") {
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    for (const glm::vec4 bad : {glm::vec4(nan, 0, 0.5f, 1), glm::vec4(0, inf, 0.5f, 1), glm::vec4(0, 0, 0.5f, nan)}) {
+        const std::vector<Attr> tri{{bad, 0.0f}, {{1, 0, 0.5f, 1}, 0.0f}, {{0, 1, 0.5f, 1}, 0.0f}};
+        pipeline::DrawStats stats;
+        CHECK(draw(tri, &stats).empty());
+        CHECK(stats.non_finite == 1);
+    }
+}
