@@ -1,6 +1,7 @@
 #include "raster/clipper.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -28,6 +29,20 @@ float distance(Plane plane, const float* v, const GuardBand& b) {
     case PlaneCount: break;
     }
     return 0.0f;
+}
+
+/// Puts a new vertex exactly on its plane, which rounding in the interpolation may miss.
+void place_on_plane(Plane plane, float* v, const GuardBand& b) {
+    switch (plane) {
+    case Near: v[2] = 0.0f; break;
+    case Far: v[2] = v[3]; break;
+    case Left: v[0] = b.x_min * v[3]; break;
+    case Right: v[0] = b.x_max * v[3]; break;
+    case Bottom: v[1] = b.y_min * v[3]; break;
+    case Top: v[1] = b.y_max * v[3]; break;
+    case MinW: v[3] = std::max(v[3], min_w); break;
+    case PlaneCount: break;
+    }
 }
 
 }  // namespace
@@ -87,6 +102,7 @@ int clip_primitive(std::span<const float* const> in, int stride, const GuardBand
                 const float t = d_from / (d_from - d_to);
                 float* v = dst->vertex(m++);
                 for (int k = 0; k < stride; ++k) v[k] = from[k] + t * (to[k] - from[k]);
+                place_on_plane(Plane(p), v, band);
             }
             if (n == 2 && b_in) std::memcpy(dst->vertex(m++), b, bytes);
         }
