@@ -1,0 +1,236 @@
+// The output merger: depth functions, blend factors and ops, write masks, scissor, formats.
+#include <catch2/catch.hpp>
+
+#include <vector>
+
+#include "raster/output_merger.hpp"
+#include "raster_harness.hpp"
+
+using namespace tessera;
+using raster::Blend;
+using raster::BlendOp;
+using raster::Comparison;
+
+namespace {
+
+struct FlatShader {
+    glm::vec4 colour;
+    test::PositionVertex vertex(const test::PositionVertex& v) const { return v; }
+    glm::vec4 pixel(const test::PositionVertex&) const { return colour; }
+};
+
+/// Two triangles covering the whole viewport at NDC depth z.
+std::vector<test::PositionVertex> fullscreen(float z) {
+    return {{{-1, -1, z, 1}}, {{-1, 1, z, 1}}, {{1, 1, z, 1}}, {{-1, -1, z, 1}}, {{1, 1, z, 1}}, {{1, -1, z, 1}}};
+}
+
+}  // namespace
+
+TEST_CASE("depth test with each comparison function", "[output-merger]") {
+    struct Case {
+        Comparison func;
+        float second;
+        bool passes;
+    };
+    // The first draw leaves depth 0.5; the second draws at `second`.
+    const std::vector<Case> cases{
+        {Comparison::Never, 0.3f, false},     {Comparison::Less, 0.3f, true},      {Comparison::Less, 0.5f, false},
+        {Comparison::Equal, 0.5f, true},      {Comparison::Equal, 0.7f, false},    {Comparison::LessEqual, 0.5f, true},
+        {Comparison::LessEqual, 0.7f, false}, {Comparison::Greater, 0.7f, true},   {Comparison::Greater, 0.5f, false},
+        {Comparison::NotEqual, 0.7f, true},   {Comparison::NotEqual, 0.5f, false}, {Comparison::GreaterEqual, 0.5f, true},
+        {Comparison::GreaterEqual, 0.3f, false}, {Comparison::Always, 0.9f, true}};
+    for (const Case& c : cases) {
+        raster::Surface colour(8, 8, raster::Format::R8G8B8A8_UNORM), depth(8, 8, raster::Format::D32_FLOAT);
+        colour.clear(glm::vec4(0.0f));
+        depth.clear(glm::vec4(1.0f));
+        pipeline::RenderTargets targets;
+        targets.color[0] = &colour;
+        targets.depth = &depth;
+        pipeline::PipelineState state;
+        state.viewport = pipeline::full_viewport(8, 8);
+        pipeline::Renderer renderer;
+        const auto first = fullscreen(0.5f), second = fullscreen(c.second);
+        renderer.draw(FlatShader{{1, 0, 0, 1}}, std::span<const test::PositionVertex>(first), state, targets);
+        state.depth.func = c.func;
+        renderer.draw(FlatShader{{0, 1, 0, 1}}, std::span<const test::PositionVertex>(second), state, targets);
+        INFO("func " << int(c.func) << " second depth " << c.second);
+        CHECK(colour.load(3, 4) == (c.passes ? glm::vec4(0, 1, 0, 1) : glm::vec4(1, 0, 0, 1)));
+        CHECK(depth.load_depth(3, 4) == (c.passes ? c.second : 0.5f));
+    }
+}
+
+TEST_CASE("depth write mask and disabled depth", "[output-merger]") {
+    raster::Surface colour(4, 4, raster::Format::R32G32B32A32_FLOAT), depth(4, 4, raster::Format::D32_FLOAT);
+    depth.clear(glm::vec4(1.0f));
+    pipeline::RenderTargets targets;
+    targets.color[0] = &colour;
+    targets.depth = &depth;
+    pipeline::PipelineState state;
+    state.viewport = pipeline::full_viewport(4, 4);
+    state.depth.write = false;
+    pipeline::Renderer renderer;
+    const auto quad = fullscreen(0.25f);
+    renderer.draw(FlatShader{{1, 1, 1, 1}}, std::span<const test::PositionVertex>(quad), state, targets);
+    CHECK(colour.load(1, 1) == glm::vec4(1.0f));
+    CHECK(depth.load_depth(1, 1) == 1.0f);  // tested, not written
+    // The viewport maps NDC depth 0.25 into [MinDepth, MaxDepth] = [0.6, 0.8].
+    state.depth.write = true;
+    state.depth.func = Comparison::Always;
+    state.viewport.min_depth = 0.6f;
+    state.viewport.max_depth = 0.8f;
+    renderer.draw(FlatShader{{0, 0, 0, 1}}, std::span<const test::PositionVertex>(quad), state, targets);
+    CHECK(depth.load_depth(1, 1) == Approx(0.65f));
+    // Screen-space depth beyond the range is clamped to it before the test and the write.
+    const std::vector<test::PositionVertex> beyond{{{0, 0, 1.5f, 1}}, {{4, 0, 1.5f, 1}}, {{0, 4, 1.5f, 1}}};
+    renderer.draw_screen_space(FlatShader{{0, 0, 0, 1}}, std::span<const test::PositionVertex>(beyond), 3, state,
+                               targets);
+    CHECK(depth.load_depth(0, 0) == 0.8f);
+}
+
+TEST_CASE("blend factors and operations against hand values", "[output-merger]") {
+    const glm::vec4 src{0.8f, 0.4f, 0.2f, 0.6f}, dst{0.1f, 0.5f, 1.0f, 0.3f}, k{0.25f, 0.5f, 0.75f, 1.0f};
+    const auto run = [&](Blend s, Blend d, BlendOp op = BlendOp::Add) {
+        raster::TargetBlend b{true, s, d, op, Blend::One, Blend::Zero, BlendOp::Add, raster::WriteAll};
+        return raster::blend(b, src, dst, k, raster::Format::R32G32B32A32_FLOAT);
+    };
+    const auto near = [](glm::vec4 a, glm::vec4 b) {
+        for (int i = 0; i < 4; ++i)
+            if (std::abs(a[i] - b[i]) > 1e-6f) return false;
+        return true;
+    };
+    CHECK(near(run(Blend::One, Blend::Zero), {0.8f, 0.4f, 0.2f, 0.6f}));
+    CHECK(near(run(Blend::Zero, Blend::One), {0.1f, 0.5f, 1.0f, 0.6f}));
+    CHECK(near(run(Blend::SrcAlpha, Blend::InvSrcAlpha), {0.8f * 0.6f + 0.1f * 0.4f, 0.4f * 0.6f + 0.5f * 0.4f,
+                                                         0.2f * 0.6f + 1.0f * 0.4f, 0.6f}));
+    CHECK(near(run(Blend::SrcColor, Blend::InvSrcColor), {0.64f + 0.1f * 0.2f, 0.16f + 0.5f * 0.6f, 0.04f + 0.8f, 0.6f}));
+    CHECK(near(run(Blend::DestColor, Blend::Zero), {0.08f, 0.2f, 0.2f, 0.6f}));
+    CHECK(near(run(Blend::Zero, Blend::InvDestColor), {0.1f * 0.9f, 0.5f * 0.5f, 0.0f, 0.6f}));
+    CHECK(near(run(Blend::DestAlpha, Blend::InvDestAlpha), {0.8f * 0.3f + 0.1f * 0.7f, 0.4f * 0.3f + 0.5f * 0.7f,
+                                                           0.2f * 0.3f + 0.7f, 0.6f}));
+    // SrcAlphaSat: f = min(As, 1 - Ad) = min(0.6, 0.7) = 0.6 for colour.
+    CHECK(near(run(Blend::SrcAlphaSat, Blend::Zero), {0.48f, 0.24f, 0.12f, 0.6f}));
+    CHECK(near(run(Blend::BlendFactor, Blend::InvBlendFactor), {0.8f * 0.25f + 0.1f * 0.75f, 0.4f * 0.5f + 0.5f * 0.5f,
+                                                               0.2f * 0.75f + 1.0f * 0.25f, 0.6f}));
+    CHECK(near(run(Blend::One, Blend::One, BlendOp::Subtract), {0.7f, -0.1f, -0.8f, 0.6f}));
+    CHECK(near(run(Blend::One, Blend::One, BlendOp::RevSubtract), {-0.7f, 0.1f, 0.8f, 0.6f}));
+    // Min and Max ignore the factors.
+    CHECK(near(run(Blend::Zero, Blend::Zero, BlendOp::Min), {0.1f, 0.4f, 0.2f, 0.6f}));
+    CHECK(near(run(Blend::Zero, Blend::Zero, BlendOp::Max), {0.8f, 0.5f, 1.0f, 0.6f}));
+    // UNORM targets clamp the source first.
+    raster::TargetBlend add{true, Blend::One, Blend::One, BlendOp::Add, Blend::One, Blend::One, BlendOp::Add,
+                            raster::WriteAll};
+    CHECK(raster::blend(add, {2.0f, -1.0f, 0.5f, 1.0f}, {0.1f, 0.2f, 0.3f, 0.0f}, k, raster::Format::R8G8B8A8_UNORM) ==
+          glm::vec4(1.1f, 0.2f, 0.8f, 1.0f));
+}
+
+TEST_CASE("alpha blending and write masks through the pipeline", "[output-merger]") {
+    raster::Surface colour(4, 4, raster::Format::R8G8B8A8_UNORM);
+    colour.clear({0.0f, 0.0f, 1.0f, 1.0f});
+    pipeline::RenderTargets targets;
+    targets.color[0] = &colour;
+    pipeline::PipelineState state;
+    state.viewport = pipeline::full_viewport(4, 4);
+    state.blend = raster::BlendState::alpha();
+    pipeline::Renderer renderer;
+    const auto quad = fullscreen(0.5f);
+    renderer.draw(FlatShader{{1.0f, 0.0f, 0.0f, 0.25f}}, std::span<const test::PositionVertex>(quad), state, targets);
+    // 1 * 0.25 + 0 = 0.25 -> 64; blue 0 * 0.25 + 1 * 0.75 -> 191; alpha 0.25 + 1 * 0.75 = 1.
+    const auto* t = colour.texel_address(2, 2);
+    CHECK(int(t[0]) == 64);
+    CHECK(int(t[1]) == 0);
+    CHECK(int(t[2]) == 191);
+    CHECK(int(t[3]) == 255);
+
+    state.blend = raster::BlendState::opaque();
+    state.blend.targets[0].write_mask = raster::WriteGreen | raster::WriteAlpha;
+    renderer.draw(FlatShader{{0.5f, 1.0f, 0.0f, 0.0f}}, std::span<const test::PositionVertex>(quad), state, targets);
+    CHECK(int(t[0]) == 64);
+    CHECK(int(t[1]) == 255);
+    CHECK(int(t[2]) == 191);
+    CHECK(int(t[3]) == 0);
+}
+
+TEST_CASE("several render targets and float formats", "[output-merger]") {
+    struct TwoTargets {
+        test::PositionVertex vertex(const test::PositionVertex& v) const { return v; }
+        pipeline::PixelOutput<2> pixel(const test::PositionVertex& in) const {
+            return {{glm::vec4(in.position.x, 0, 0, 1), glm::vec4(-2.5f, 7.0f, in.position.y, 0.5f)}};
+        }
+    };
+    raster::Surface r32(4, 4, raster::Format::R32_FLOAT), rgba32(4, 4, raster::Format::R32G32B32A32_FLOAT);
+    pipeline::RenderTargets targets;
+    targets.color[0] = &r32;
+    targets.color[1] = &rgba32;
+    pipeline::PipelineState state;
+    state.viewport = pipeline::full_viewport(4, 4);
+    pipeline::Renderer renderer;
+    const auto quad = fullscreen(0.5f);
+    renderer.draw(TwoTargets{}, std::span<const test::PositionVertex>(quad), state, targets);
+    CHECK(r32.load(3, 1) == glm::vec4(3.5f, 0, 0, 1));
+    CHECK(rgba32.load(3, 1) == glm::vec4(-2.5f, 7.0f, 1.5f, 0.5f));  // float targets keep out-of-range values
+}
+
+TEST_CASE("scissor rectangles limit the pixels drawn", "[output-merger]") {
+    auto state = test::counting_state(16, 16, pipeline::Topology::TriangleList);
+    state.rasterizer.scissor_enable = true;
+    state.rasterizer.scissor = {2, 3, 7, 9};
+    const auto quad = fullscreen(0.5f);
+    std::vector<glm::vec4> positions;
+    for (const auto& v : quad) positions.push_back(v.position);
+    const test::Coverage c = test::cover_clip(16, 16, positions, state);
+    CHECK(c.total() == 5 * 6);
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) CHECK(c.at(x, y) == ((x >= 2 && x < 7 && y >= 3 && y < 9) ? 1 : 0));
+}
+
+TEST_CASE("discard keeps colour and depth untouched", "[output-merger]") {
+    struct Discarding {
+        test::PositionVertex vertex(const test::PositionVertex& v) const { return v; }
+        std::optional<glm::vec4> pixel(const test::PositionVertex& in) const {
+            if (int(in.position.x) % 2 == 0) return std::nullopt;
+            return glm::vec4(1.0f);
+        }
+    };
+    raster::Surface colour(4, 4, raster::Format::R8G8B8A8_UNORM), depth(4, 4, raster::Format::D32_FLOAT);
+    colour.clear(glm::vec4(0.0f));
+    depth.clear(glm::vec4(1.0f));
+    pipeline::RenderTargets targets;
+    targets.color[0] = &colour;
+    targets.depth = &depth;
+    pipeline::PipelineState state;
+    state.viewport = pipeline::full_viewport(4, 4);
+    pipeline::Renderer renderer;
+    const auto quad = fullscreen(0.5f);
+    renderer.draw(Discarding{}, std::span<const test::PositionVertex>(quad), state, targets);
+    CHECK(colour.load(0, 0) == glm::vec4(0.0f));
+    CHECK(depth.load_depth(0, 0) == 1.0f);
+    CHECK(colour.load(1, 0) == glm::vec4(1.0f));
+    CHECK(depth.load_depth(1, 0) == 0.5f);
+}
+
+TEST_CASE("wireframe draws a triangle's edges as aliased lines", "[output-merger]") {
+    auto state = test::counting_state(12, 12, pipeline::Topology::TriangleList);
+    state.rasterizer.fill = raster::FillMode::Wireframe;
+    // Screen (1, 1.5), (9, 1.5), (1, 9.5): a horizontal, a vertical and a diagonal edge.
+    const std::vector<glm::vec2> tri{{1.0f, 1.5f}, {9.0f, 1.5f}, {1.0f, 9.5f}};
+    const test::Coverage wire = test::cover_screen(12, 12, tri, 3, state, false);
+    // The same edges drawn as a line list.
+    auto lines_state = test::counting_state(12, 12, pipeline::Topology::LineList);
+    const std::vector<glm::vec2> edges{tri[0], tri[1], tri[1], tri[2], tri[2], tri[0]};
+    const test::Coverage lines = test::cover_screen(12, 12, edges, 2, lines_state, false);
+    CHECK(wire.counts == lines.counts);
+    // Worked out by the diamond rule: the top edge (x-major) covers columns 1 .. 8 of row 1; the
+    // diagonal (|dx| = |dy|: x-major) starts on pixel (8, 1)'s right corner and runs along that
+    // diamond's included lower-right edge, so (8, 1) is covered twice; the vertical edge x = 1
+    // (y-major) passes through the right corners of column 0, which y-major lines include, and
+    // ends on (0, 1)'s right corner, which it therefore does not leave.
+    const char* expected[12] = {"000000000000", "011111112000", "100000010000", "100000100000",
+                                "100001000000", "100010000000", "100100000000", "101000000000",
+                                "110000000000", "100000000000", "000000000000", "000000000000"};
+    for (int y = 0; y < 12; ++y)
+        for (int x = 0; x < 12; ++x) CHECK(wire.at(x, y) == expected[y][x] - '0');
+    // The interior stays empty.
+    CHECK(wire.at(3, 4) == 0);
+    // Solid fill covers the interior.
+    CHECK(test::cover_screen(12, 12, tri).at(3, 4) == 1);
+}
