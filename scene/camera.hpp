@@ -1,0 +1,73 @@
+// The viewer's camera: a position, a yaw and a pitch; the view and projection of SCENE.md.
+#pragma once
+
+#include <numbers>
+#include <string_view>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+namespace tessera::scene {
+
+inline constexpr float camera_fov_y = std::numbers::pi_v<float> / 4.0f;  ///< vertical field of view
+inline constexpr float camera_near = 1.0f;
+inline constexpr float camera_far = 100.0f;
+inline constexpr float default_aspect = 1280.0f / 720.0f;
+
+inline constexpr float camera_move_speed = 5.0f;     ///< units per second (each of W/S, A/D, Q/E)
+inline constexpr float camera_turn_speed = 1.0f;     ///< radians per second (arrow keys)
+inline constexpr float camera_mouse_speed = 0.005f;  ///< radians per pixel of mouse motion
+inline constexpr float camera_pitch_limit = 89.0f * std::numbers::pi_v<float> / 180.0f;
+
+/// The keys held during a frame, and the mouse motion (pixels, +x right, +y down) since the last.
+struct CameraInput {
+    bool forward = false, back = false;    ///< W, S: along forward (pitch included)
+    bool left = false, right = false;      ///< A, D: strafe along the horizontal right vector
+    bool down = false, up = false;         ///< Q, E: along world -y / +y
+    bool rot_up = false, rot_down = false, rot_left = false, rot_right = false;  ///< arrows
+    float mouse_dx = 0.0f, mouse_dy = 0.0f;
+};
+
+/// Yaw turns about +y from +z towards +x (yaw pi/2 looks along +x); pitch > 0 looks up.
+class Camera {
+public:
+    /// The default pose: position (0, 6, -10), yaw 0, pitch -15 degrees.
+    Camera();
+    /// Throws std::invalid_argument naming the value for a non-finite component or a pitch
+    /// outside +-89 degrees.
+    Camera(glm::vec3 position, float yaw_radians, float pitch_radians);
+
+    glm::vec3 position() const { return position_; }
+    float yaw() const { return yaw_; }
+    float pitch() const { return pitch_; }
+
+    /// (sin yaw cos pitch, sin pitch, cos yaw cos pitch): unit length.
+    glm::vec3 forward() const;
+    /// The horizontal right vector (cos yaw, 0, -sin yaw) = normalize(cross(up, forward)) in LH.
+    glm::vec3 right() const;
+    /// lookAtLH(position, position + forward, (0, 1, 0)).
+    glm::mat4 view() const;
+    /// perspectiveLH_ZO(pi/4, aspect, 1, 100). Throws std::invalid_argument for a non-positive or
+    /// non-finite aspect.
+    glm::mat4 projection(float aspect = default_aspect) const;
+
+    /// Advances by `dt_seconds`: first rotates (arrows at camera_turn_speed * dt; the mouse at
+    /// camera_mouse_speed per pixel, +dx turns right, +dy looks down), clamps the pitch to +-89
+    /// degrees and wraps the yaw into [-pi, pi); then moves at camera_move_speed * dt along
+    /// forward (W/S), right (D/A) and world up (E/Q), each held key adding its own displacement
+    /// (opposite keys cancel). Throws std::invalid_argument for a negative or non-finite dt or a
+    /// non-finite mouse motion.
+    void update(const CameraInput& input, float dt_seconds);
+
+private:
+    glm::vec3 position_;
+    float yaw_ = 0.0f;
+    float pitch_ = 0.0f;
+};
+
+/// Parses "x,y,z,yaw_deg,pitch_deg" (blanks around values allowed). Throws
+/// std::invalid_argument naming the bad value and its position for a wrong count, a non-number,
+/// NaN, infinity or a pitch outside +-89 degrees.
+Camera camera_from_pose(std::string_view pose);
+
+}  // namespace tessera::scene
