@@ -1,6 +1,7 @@
 // tessera: render frames to PNG, dump rasterizer and tessellator output.
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -15,6 +16,17 @@ int main(int argc, char** argv) {
     // tessellate: wired when apps/tessellate_command.cpp lands
     tessera::apps::add_assets_command(app);
     try {
+        // CLI11 would only say that a subcommand is required.
+        const auto known = [&](const std::string& name) {
+            for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+                if (sub->get_name() == name) return true;
+            }
+            return false;
+        };
+        if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
+            std::cerr << "tessera: unknown command '" << argv[1] << "'; see tessera --help\n";
+            return 2;
+        }
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
