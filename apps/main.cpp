@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     tessera::apps::add_render_command(app);
     tessera::apps::add_rasterize_command(app);
-    // tessellate: wired when apps/tessellate_command.cpp lands
+    tessera::apps::add_tessellate_command(app);
     tessera::apps::add_assets_command(app);
     try {
         // CLI11 would only say that a subcommand is required.
