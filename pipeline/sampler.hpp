@@ -1,0 +1,90 @@
+// Sampler state in D3D11's terms (D3D11_SAMPLER_DESC, D3D11.3 functional spec 7.18.3).
+//
+// A SamplerState is a plain struct, set on a shader's constants before a draw and read-only
+// during it. Its defaults are D3D11's default sampler: MIN_MAG_MIP_LINEAR, CLAMP, bias 0,
+// comparison NEVER, border (1, 1, 1, 1), LOD range [-FLT_MAX, FLT_MAX].
+// The sampling itself (Sample, SampleLevel, SampleGrad, SampleCmp, ...) is in texture.hpp.
+#pragma once
+
+#include <cfloat>
+#include <cstdint>
+
+#include <glm/vec4.hpp>
+
+#include "raster/comparison.hpp"
+
+namespace tessera::pipeline {
+
+/// D3D11_FILTER, with D3D11's bit encoding: bit 0 mip linear, bit 2 mag linear, bit 4 min linear,
+/// bit 7 comparison. Anisotropic and min/max reduction filters are not provided.
+enum class Filter : std::uint8_t {
+    MinMagMipPoint = 0x00,
+    MinMagPointMipLinear = 0x01,
+    MinPointMagLinearMipPoint = 0x04,
+    MinPointMagMipLinear = 0x05,
+    MinLinearMagMipPoint = 0x10,
+    MinLinearMagPointMipLinear = 0x11,
+    MinMagLinearMipPoint = 0x14,
+    MinMagMipLinear = 0x15,
+    ComparisonMinMagMipPoint = 0x80,
+    ComparisonMinMagPointMipLinear = 0x81,
+    ComparisonMinPointMagLinearMipPoint = 0x84,
+    ComparisonMinPointMagMipLinear = 0x85,
+    ComparisonMinLinearMagMipPoint = 0x90,
+    ComparisonMinLinearMagPointMipLinear = 0x91,
+    ComparisonMinMagLinearMipPoint = 0x94,
+    ComparisonMinMagMipLinear = 0x95,
+
+    // Short names for the common ones.
+    Point = MinMagMipPoint,                          ///< nearest texel, nearest mip
+    Linear = MinMagLinearMipPoint,                   ///< bilinear, nearest mip
+    Trilinear = MinMagMipLinear,                     ///< bilinear, blend of two mips
+    ComparisonPoint = ComparisonMinMagMipPoint,      ///< one compare (shadow map, no PCF)
+    ComparisonLinear = ComparisonMinMagLinearMipPoint,  ///< bilinear-weighted 2 x 2 compares (PCF)
+    ComparisonTrilinear = ComparisonMinMagMipLinear,
+};
+
+constexpr bool filter_mip_linear(Filter f) { return (unsigned(f) & 0x01u) != 0; }
+constexpr bool filter_mag_linear(Filter f) { return (unsigned(f) & 0x04u) != 0; }
+constexpr bool filter_min_linear(Filter f) { return (unsigned(f) & 0x10u) != 0; }
+constexpr bool filter_is_comparison(Filter f) { return (unsigned(f) & 0x80u) != 0; }
+
+/// D3D11_TEXTURE_ADDRESS_MODE, with D3D11's values.
+enum class TextureAddressMode : std::uint8_t {
+    Wrap = 1,
+    Mirror = 2,
+    Clamp = 3,
+    Border = 4,
+    MirrorOnce = 5,
+};
+
+/// D3D11_COMPARISON_FUNC, shared with the depth test. For comparison sampling the test is
+/// `reference {func} texel.x` (raster::compare(func, reference, texel)), e.g. LessEqual passes
+/// (gives 1) where reference <= texel; with NaN every comparison fails except NotEqual.
+using ComparisonFunc = raster::Comparison;
+
+/// D3D11_SAMPLER_DESC without AddressW and MaxAnisotropy (Texture2D only, no anisotropy).
+/// A comparison sampler (HLSL SamplerComparisonState) is one whose filter is a Comparison*
+/// filter; SampleCmp* use `comparison_func`, the other Sample* functions ignore it.
+struct SamplerState {
+    Filter filter = Filter::MinMagMipLinear;
+    TextureAddressMode address_u = TextureAddressMode::Clamp;
+    TextureAddressMode address_v = TextureAddressMode::Clamp;
+    float mip_lod_bias = 0.0f;  ///< added to the LOD; valid range [-16, 15.99]
+    ComparisonFunc comparison_func = ComparisonFunc::Never;
+    glm::vec4 border_color{1.0f, 1.0f, 1.0f, 1.0f};  ///< RGBA; only the format's channels are used
+    float min_lod = -FLT_MAX;  ///< LOD clamp; if min_lod > max_lod, min_lod wins (spec 7.18.11)
+    float max_lod = FLT_MAX;
+
+    constexpr bool is_comparison() const { return filter_is_comparison(filter); }
+};
+
+/// Throws std::invalid_argument naming the bad member and value: an enum value outside its
+/// enumeration, a NaN MinLOD or MaxLOD, a MipLODBias outside [-16, 15.99]. The sampling
+/// functions do not validate (they run per pixel); call this before a draw starts.
+void validate(const SamplerState& sampler);
+
+/// validate(), and also requires a Comparison* filter (HLSL SamplerComparisonState).
+void validate_comparison(const SamplerState& sampler);
+
+}  // namespace tessera::pipeline

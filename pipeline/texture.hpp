@@ -1,0 +1,549 @@
+// Textures and texture sampling for the programmable pipeline, in D3D11's terms.
+//
+// Two types:
+// - Texture2D owns a mip chain of raster::Surface (level 0 the image). Build it from a Surface
+//   (it takes it) or from 8-bit pixels (1, 3 or 4 channels, as stb_image returns them), then
+//   generate_mips() if it is to be sampled trilinearly.
+// - TextureView borrows: a pointer to one Surface or to a Texture2D's chain, no copy. A render
+//   target written by one pass is sampled by the next through a TextureView of that Surface.
+//   Both Texture2D and raster::Surface convert to it implicitly (not from temporaries), so a
+//   shader's constant struct holds `TextureView` members and any of the two can be assigned.
+//   A default-constructed view is "nothing bound": Load, Sample* and SampleCmp* return 0, as
+//   D3D11 returns for an empty slot. The viewed surfaces must outlive the view and keep their
+//   size; Texture2D::generate_mips() invalidates views of that texture.
+//
+// Both types have the HLSL Texture2D methods (Load, GetDimensions, Sample, SampleLevel,
+// SampleGrad, SampleCmp, SampleCmpLevelZero, CalculateLevelOfDetail), and the same exist as free
+// functions taking the texture first: `Sample(tex, sampler, uv, ddx, ddy)`.
+//
+// Derivatives: HLSL's Sample and SampleCmp take their derivatives implicitly from the pixel
+// quad. Here they are explicit: the pixel stage computes ddx(uv) and ddy(uv) over its 2 x 2 quad
+// and the shader passes them on. SampleGrad is the same operation for derivatives the shader
+// computes itself. Derivatives are in normalized texture coordinates per pixel. In a pixel
+// stage that takes the PixelContext of pipeline.hpp:
+//     glm::vec4 pixel(const PixelIn& in, const PixelContext<PixelIn>& quad) const {
+//         return colour.Sample(wrap_trilinear, in.tex, quad.ddx(&PixelIn::tex), quad.ddy(&PixelIn::tex));
+//     }
+// with `pipeline::TextureView colour;` and `pipeline::SamplerState wrap_trilinear;` among the
+// shader's constants.
+//
+// Sampling follows the D3D11.3 functional spec, section 7.18:
+// - range reduction of u and v per address mode (7.18.6): wrap frac(u); mirror
+//   signedFrac(u/2)*2; clamp, border, mirror once: clamp to [-10, 10];
+// - point: texel floor(u * size) (7.18.7); linear: s = u * size - 0.5, texels floor(s) and
+//   floor(s) + 1 with weights 1 - frac(s) and frac(s) (7.18.8);
+// - address modes on the integer texel coordinates (7.18.9); border uses the border colour's
+//   channels that the format has (UNORM formats clamp it to [0, 1]) and the format's defaults
+//   (0, 0, 0, 1) for the others (7.18.9.1);
+// - LOD (7.18.11): log2(max(|ddx * size|, |ddy * size|)) with the level-0 size, plus MipLODBias,
+//   then max(MinLOD, min(MaxLOD, lod)) with D3D's NaN rules (NaN never propagates); magnifying
+//   when that LOD <= 0 (the mag filter on level 0), else the min filter;
+// - mip selection (7.18.10): mip point takes level floor(lod + 0.5), mip linear blends levels
+//   floor(lod) and floor(lod) + 1 with weights 1 - frac(lod) and frac(lod); both clamped to the
+//   chain;
+// - comparison (sample_c, 22.4.19): each texel's x is compared as `reference {func} texel`
+//   (1 passes, 0 fails; border texels use the border colour's x), then the 0/1 results are
+//   filtered like colours. Point gives one compare, linear the bilinear-weighted 2 x 2 (PCF).
+//   For UNORM formats the reference is first clamped to [0, 1] and quantized to 8 bits; for
+//   float formats (R32_FLOAT, D32_FLOAT) it is compared as is.
+// Arithmetic is float32 throughout. The spec's fixed-point steps ask for "at least" 16.8 texel
+// coordinates and 8.8 LODs, so float32 (finer) conforms; NaN coordinates become 0, as the
+// spec's float-to-fixed conversion does. Anisotropic filtering is not provided.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+#include <type_traits>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "pipeline/sampler.hpp"
+#include "raster/surface.hpp"
+
+namespace tessera::pipeline {
+
+class TextureView;
+class Texture2D;
+
+namespace detail {
+
+/// The HLSL Texture2D methods, shared by TextureView and Texture2D (both give a view()).
+template <class Derived>
+class TextureMethods {
+public:
+    /// HLSL Load(int3(x, y, mip)): the texel unfiltered. Out of range (x, y or mip) gives 0 in
+    /// the format's channels and the defaults (0, 0, 0, 1) in the others, as D3D11's ld does.
+    glm::vec4 Load(glm::ivec3 location) const noexcept;
+
+    /// HLSL GetDimensions: size of level `mip` and the number of levels. For a mip out of
+    /// range width and height are 0 and levels is still the count (D3D11 resinfo).
+    void GetDimensions(int mip, int& width, int& height, int& levels) const noexcept;
+    void GetDimensions(int& width, int& height) const noexcept;
+
+    /// HLSL Sample with the quad's derivatives passed explicitly (see the file comment).
+    glm::vec4 Sample(const SamplerState& sampler, glm::vec2 uv, glm::vec2 ddx_uv, glm::vec2 ddy_uv) const noexcept;
+    /// HLSL SampleLevel: the LOD given (MipLODBias and MinLOD/MaxLOD still apply).
+    glm::vec4 SampleLevel(const SamplerState& sampler, glm::vec2 uv, float lod) const noexcept;
+    /// HLSL SampleGrad: derivatives supplied by the shader.
+    glm::vec4 SampleGrad(const SamplerState& sampler, glm::vec2 uv, glm::vec2 ddx_uv, glm::vec2 ddy_uv) const noexcept;
+    /// HLSL SampleCmp: comparison filtering (PCF with a linear comparison filter), derivatives
+    /// explicit as for Sample. Uses sampler.comparison_func whatever the filter's comparison bit.
+    float SampleCmp(const SamplerState& sampler, glm::vec2 uv, float compare_value, glm::vec2 ddx_uv,
+                    glm::vec2 ddy_uv) const noexcept;
+    /// HLSL SampleCmpLevelZero: comparison filtering at LOD 0 (bias and clamps still apply).
+    float SampleCmpLevelZero(const SamplerState& sampler, glm::vec2 uv, float compare_value) const noexcept;
+
+    /// HLSL CalculateLevelOfDetail with explicit derivatives: the LOD after bias and the
+    /// sampler's clamps, then clamped to [0, mip_levels - 1]. 0 when nothing is bound.
+    float CalculateLevelOfDetail(const SamplerState& sampler, glm::vec2 ddx_uv, glm::vec2 ddy_uv) const noexcept;
+    /// HLSL CalculateLevelOfDetailUnclamped: log2 of the larger derivative length in texels of
+    /// level 0, without bias or clamps (may be negative or -inf).
+    float CalculateLevelOfDetailUnclamped(glm::vec2 ddx_uv, glm::vec2 ddy_uv) const noexcept;
+
+private:
+    TextureView self() const noexcept;
+};
+
+}  // namespace detail
+
+/// A borrowed, read-only mip chain: nothing, one Surface, or a Texture2D's levels.
+/// Two words; pass and store by value.
+class TextureView : public detail::TextureMethods<TextureView> {
+public:
+    /// Nothing bound: every load and sample returns 0.
+    constexpr TextureView() noexcept = default;
+    /// Views one surface as a one-level texture (an empty surface views as nothing bound).
+    TextureView(const raster::Surface& surface) noexcept
+        : levels_(surface.empty() ? nullptr : &surface), count_(surface.empty() ? 0 : 1) {}
+    /// Views a texture's whole chain.
+    TextureView(const Texture2D& texture) noexcept;
+    // A view of a temporary would dangle.
+    TextureView(const raster::Surface&&) = delete;
+    TextureView(const Texture2D&&) = delete;
+    /// Views a caller-owned chain. Throws std::invalid_argument unless every level is non-empty,
+    /// of level 0's format, and of size max(1, size0 >> i), with at most a full chain of levels.
+    explicit TextureView(std::span<const raster::Surface> chain);
+
+    bool bound() const noexcept { return count_ > 0; }
+    int mip_levels() const noexcept { return count_; }
+    /// Throws std::out_of_range for a level outside 0 .. mip_levels() - 1.
+    const raster::Surface& level(int mip) const;
+    std::span<const raster::Surface> levels() const noexcept { return {levels_, std::size_t(count_)}; }
+    int width() const noexcept { return count_ > 0 ? levels_[0].width() : 0; }
+    int height() const noexcept { return count_ > 0 ? levels_[0].height() : 0; }
+
+    TextureView view() const noexcept { return *this; }
+
+private:
+    const raster::Surface* levels_ = nullptr;
+    int count_ = 0;
+};
+
+/// An owned mip chain of surfaces, all of one format; level 0 is the image.
+class Texture2D : public detail::TextureMethods<Texture2D> {
+public:
+    /// No levels: views of it are "nothing bound".
+    Texture2D() = default;
+    /// Takes `level0` as the only level. Throws std::invalid_argument if it is empty.
+    explicit Texture2D(raster::Surface level0);
+    /// 8-bit pixels, rows top to bottom, tightly packed: channels 1 gives R8_UNORM, 4 gives
+    /// R8G8B8A8_UNORM, 3 (RGB) gives R8G8B8A8_UNORM with alpha 255 (1.0). Throws
+    /// std::invalid_argument for another channel count, a bad size, or a pixel count that is
+    /// not width * height * channels.
+    Texture2D(std::span<const std::uint8_t> pixels, int width, int height, int channels);
+
+    /// Replaces levels 1.. with the full chain built from level 0, as D3D11 GenerateMips: each
+    /// level max(1, floor(size / 2)) per axis down to 1 x 1, each texel the bilinear (2 x 2 box)
+    /// sample of the level above at the texel's centre, so odd sizes do not shift; the result is
+    /// stored in the format (UNORM8 rounds to nearest). Throws std::logic_error on an empty
+    /// texture and std::invalid_argument for D32_FLOAT (D3D11 cannot GenerateMips on depth).
+    /// Invalidates views of this texture.
+    void generate_mips();
+
+    bool empty() const noexcept { return levels_.empty(); }
+    int mip_levels() const noexcept { return int(levels_.size()); }
+    /// Throws std::out_of_range for a level outside 0 .. mip_levels() - 1.
+    const raster::Surface& level(int mip) const;
+    raster::Surface& level(int mip);
+    int width() const noexcept { return levels_.empty() ? 0 : levels_[0].width(); }
+    int height() const noexcept { return levels_.empty() ? 0 : levels_[0].height(); }
+    /// Throws std::logic_error on an empty texture.
+    raster::Format format() const;
+
+    TextureView view() const& noexcept { return TextureView(*this); }
+    TextureView view() const&& = delete;
+
+private:
+    friend class TextureView;
+    std::vector<raster::Surface> levels_;
+};
+
+inline TextureView::TextureView(const Texture2D& texture) noexcept
+    : levels_(texture.levels_.empty() ? nullptr : texture.levels_.data()), count_(int(texture.levels_.size())) {}
+
+/// The number of levels of a full chain for a width x height level 0: 1 + floor(log2(max)).
+int full_mip_count(int width, int height);
+
+namespace detail {
+
+using raster::Format;
+
+inline float saturate01(float x) noexcept { return x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f; }
+
+/// D3D11 min and max (spec 3.1): a NaN operand gives the other operand.
+inline float d3d_min(float a, float b) noexcept { return (a < b || b != b) ? a : b; }
+inline float d3d_max(float a, float b) noexcept { return (a > b || b != b) ? a : b; }
+
+/// One in-range texel of a surface of format F, as Surface::load would give it, without the
+/// per-texel format switch and out-of-line calls.
+template <Format F>
+inline glm::vec4 fetch(const std::byte* base, int width, int x, int y) noexcept {
+    const std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
+    if constexpr (F == Format::R8_UNORM) {
+        return {raster::unorm8_to_float(std::uint8_t(base[i])), 0.0f, 0.0f, 1.0f};
+    } else if constexpr (F == Format::R8G8B8A8_UNORM) {
+        const std::byte* p = base + i * 4;
+        return {raster::unorm8_to_float(std::uint8_t(p[0])), raster::unorm8_to_float(std::uint8_t(p[1])),
+                raster::unorm8_to_float(std::uint8_t(p[2])), raster::unorm8_to_float(std::uint8_t(p[3]))};
+    } else if constexpr (F == Format::R32_FLOAT || F == Format::D32_FLOAT) {
+        float v;
+        std::memcpy(&v, base + i * 4, sizeof v);
+        return {v, 0.0f, 0.0f, 1.0f};
+    } else {
+        glm::vec4 v;
+        std::memcpy(&v, base + i * 16, sizeof v);
+        return v;
+    }
+}
+
+/// The border colour as the filter sees it for format F (spec 7.18.9.1).
+template <Format F>
+inline glm::vec4 border_texel(const glm::vec4& c) noexcept {
+    if constexpr (F == Format::R8_UNORM) {
+        return {saturate01(c.x), 0.0f, 0.0f, 1.0f};
+    } else if constexpr (F == Format::R8G8B8A8_UNORM) {
+        return {saturate01(c.x), saturate01(c.y), saturate01(c.z), saturate01(c.w)};
+    } else if constexpr (F == Format::R32_FLOAT || F == Format::D32_FLOAT) {
+        return {c.x, 0.0f, 0.0f, 1.0f};
+    } else {
+        return c;
+    }
+}
+
+/// The comparison reference quantized to format F (sample_c, spec 22.4.19).
+template <Format F>
+inline float quantize_reference(float reference) noexcept {
+    if constexpr (F == Format::R8_UNORM || F == Format::R8G8B8A8_UNORM) {
+        return raster::unorm8_to_float(raster::float_to_unorm8(reference));
+    } else {
+        return reference;
+    }
+}
+
+/// Spec 7.18.6: normalized coordinate range reduction per address mode.
+inline float reduce_range(float u, TextureAddressMode mode) noexcept {
+    switch (mode) {
+    case TextureAddressMode::Wrap: return u - std::floor(u);  // [0, 1]
+    case TextureAddressMode::Mirror: {
+        const float half = u * 0.5f;
+        return (half - std::trunc(half)) * 2.0f;  // (-2, 2)
+    }
+    default: return u <= -10.0f ? -10.0f : (u >= 10.0f ? 10.0f : u);  // NaN stays NaN
+    }
+}
+
+/// Spec 3.2.4.1: float to fixed point takes NaN to 0. Values here are range-reduced, so
+/// bounded by 10 * 16384 in magnitude and safe to convert to int after floor.
+inline float nan_to_zero(float s) noexcept { return s == s ? s : 0.0f; }
+
+/// Spec 7.18.9: the address mode applied to integer texel coordinate t of an axis of n texels.
+/// Returns the texel in [0, n), or -1 for the border colour.
+inline int address_texel(int t, int n, TextureAddressMode mode) noexcept {
+    if (unsigned(t) < unsigned(n)) return t;
+    switch (mode) {
+    case TextureAddressMode::Wrap: {
+        const int r = t % n;
+        return r < 0 ? r + n : r;
+    }
+    case TextureAddressMode::Mirror: {
+        if (t < 0) t = -t - 1;
+        const bool flip = ((t / n) & 1) != 0;
+        t %= n;
+        return flip ? n - t - 1 : t;
+    }
+    case TextureAddressMode::Clamp: return t < 0 ? 0 : n - 1;
+    case TextureAddressMode::MirrorOnce:
+        if (t < 0) t = -t - 1;
+        return t < n ? t : n - 1;
+    case TextureAddressMode::Border: return -1;
+    }
+    return 0;
+}
+
+struct Identity {
+    glm::vec4 operator()(const glm::vec4& texel) const noexcept { return texel; }
+};
+
+struct CompareTexel {
+    float reference;
+    ComparisonFunc func;
+    float operator()(const glm::vec4& texel) const noexcept {
+        return raster::compare(func, reference, texel.x) ? 1.0f : 0.0f;
+    }
+};
+
+/// Point sample of one level (spec 7.18.7). Op maps a texel to what is filtered.
+template <Format F, class Op>
+inline auto point_level(const raster::Surface& s, const SamplerState& ss, glm::vec2 uv, const Op& op) noexcept {
+    const int w = s.width();
+    const int h = s.height();
+    const float su = nan_to_zero(reduce_range(uv.x, ss.address_u) * float(w));
+    const float sv = nan_to_zero(reduce_range(uv.y, ss.address_v) * float(h));
+    const int x = address_texel(int(std::floor(su)), w, ss.address_u);
+    const int y = address_texel(int(std::floor(sv)), h, ss.address_v);
+    if ((x | y) < 0) return op(border_texel<F>(ss.border_color));
+    return op(fetch<F>(s.bytes().data(), w, x, y));
+}
+
+/// Bilinear sample of one level (spec 7.18.8).
+template <Format F, class Op>
+inline auto linear_level(const raster::Surface& s, const SamplerState& ss, glm::vec2 uv, const Op& op) noexcept {
+    const int w = s.width();
+    const int h = s.height();
+    const float su = nan_to_zero(reduce_range(uv.x, ss.address_u) * float(w) - 0.5f);
+    const float sv = nan_to_zero(reduce_range(uv.y, ss.address_v) * float(h) - 0.5f);
+    const float fu = std::floor(su);
+    const float fv = std::floor(sv);
+    const int u0 = int(fu);
+    const int v0 = int(fv);
+    const float wu1 = su - fu;
+    const float wv1 = sv - fv;
+    const float wu0 = 1.0f - wu1;
+    const float wv0 = 1.0f - wv1;
+    const int x0 = address_texel(u0, w, ss.address_u);
+    const int x1 = address_texel(u0 + 1, w, ss.address_u);
+    const int y0 = address_texel(v0, h, ss.address_v);
+    const int y1 = address_texel(v0 + 1, h, ss.address_v);
+    const std::byte* base = s.bytes().data();
+    const auto tap = [&](int x, int y) {
+        return (x | y) < 0 ? op(border_texel<F>(ss.border_color)) : op(fetch<F>(base, w, x, y));
+    };
+    return tap(x0, y0) * (wu0 * wv0) + tap(x0, y1) * (wu0 * wv1) + tap(x1, y0) * (wu1 * wv0) +
+           tap(x1, y1) * (wu1 * wv1);
+}
+
+template <Format F, class Op>
+inline auto filter_level(const raster::Surface& s, const SamplerState& ss, glm::vec2 uv, bool linear,
+                         const Op& op) noexcept {
+    return linear ? linear_level<F>(s, ss, uv, op) : point_level<F>(s, ss, uv, op);
+}
+
+/// Filters at an LOD that already has bias and sampler clamps applied (spec 7.18.10).
+template <Format F, class Op>
+inline auto sample_at_lod(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv, float lod,
+                          const Op& op) noexcept {
+    const bool magnify = !(lod > 0.0f);
+    const bool linear = magnify ? filter_mag_linear(ss.filter) : filter_min_linear(ss.filter);
+    const int last = count - 1;
+    if (magnify || last == 0) return filter_level<F>(levels[0], ss, uv, linear, op);
+    if (!filter_mip_linear(ss.filter)) {
+        const float nearest = lod + 0.5f;  // > 0.5, so int() is floor()
+        const int level = nearest >= float(last) ? last : int(nearest);
+        return filter_level<F>(levels[level], ss, uv, linear, op);
+    }
+    if (lod >= float(last)) return filter_level<F>(levels[last], ss, uv, linear, op);
+    const float floor_lod = std::floor(lod);
+    const int l0 = int(floor_lod);
+    const float w1 = lod - floor_lod;
+    const auto a = filter_level<F>(levels[l0], ss, uv, linear, op);
+    if (w1 == 0.0f) return a;
+    const auto b = filter_level<F>(levels[l0 + 1], ss, uv, linear, op);
+    return a * (1.0f - w1) + b * w1;
+}
+
+/// Calls fn(std::integral_constant<Format, f>) so that the sampling code is built per format.
+template <class Fn>
+inline decltype(auto) with_format(Format f, Fn&& fn) {
+    switch (f) {
+    case Format::R8_UNORM: return fn(std::integral_constant<Format, Format::R8_UNORM>{});
+    case Format::R8G8B8A8_UNORM: return fn(std::integral_constant<Format, Format::R8G8B8A8_UNORM>{});
+    case Format::R32_FLOAT: return fn(std::integral_constant<Format, Format::R32_FLOAT>{});
+    case Format::R32G32B32A32_FLOAT: return fn(std::integral_constant<Format, Format::R32G32B32A32_FLOAT>{});
+    case Format::D32_FLOAT: return fn(std::integral_constant<Format, Format::D32_FLOAT>{});
+    }
+    return fn(std::integral_constant<Format, Format::R32G32B32A32_FLOAT>{});
+}
+
+/// Spec 7.18.11, isotropic: log2 of the larger derivative length in level-0 texels.
+inline float lod_from_gradients(glm::vec2 ddx_uv, glm::vec2 ddy_uv, int width, int height) noexcept {
+    const float sw = float(width);
+    const float sh = float(height);
+    const float dxu = ddx_uv.x * sw;
+    const float dxv = ddx_uv.y * sh;
+    const float dyu = ddy_uv.x * sw;
+    const float dyv = ddy_uv.y * sh;
+    const float length_x = std::sqrt(dxu * dxu + dxv * dxv);
+    const float length_y = std::sqrt(dyu * dyu + dyv * dyv);
+    return std::log2(d3d_max(length_x, length_y));
+}
+
+/// Spec 7.18.11: biasedLOD = LOD + MipLODBias; max(MinLOD, min(MaxLOD, biasedLOD)).
+inline float bias_and_clamp_lod(float lod, const SamplerState& ss) noexcept {
+    return d3d_max(ss.min_lod, d3d_min(ss.max_lod, lod + ss.mip_lod_bias));
+}
+
+inline glm::vec4 sample_lod(TextureView tex, const SamplerState& ss, glm::vec2 uv, float clamped_lod) noexcept {
+    if (!tex.bound()) return glm::vec4(0.0f);
+    const raster::Surface* levels = tex.levels().data();
+    const int count = tex.mip_levels();
+    return with_format(levels[0].format(), [&](auto format) {
+        return sample_at_lod<decltype(format)::value>(levels, count, ss, uv, clamped_lod, Identity{});
+    });
+}
+
+inline float sample_cmp_lod(TextureView tex, const SamplerState& ss, glm::vec2 uv, float reference,
+                            float clamped_lod) noexcept {
+    if (!tex.bound()) return 0.0f;
+    const raster::Surface* levels = tex.levels().data();
+    const int count = tex.mip_levels();
+    return with_format(levels[0].format(), [&](auto format) {
+        constexpr Format F = decltype(format)::value;
+        const CompareTexel op{quantize_reference<F>(reference), ss.comparison_func};
+        return sample_at_lod<F>(levels, count, ss, uv, clamped_lod, op);
+    });
+}
+
+inline glm::vec4 out_of_range_texel(Format format) noexcept {
+    const bool one_channel = format == Format::R8_UNORM || format == Format::R32_FLOAT || format == Format::D32_FLOAT;
+    return {0.0f, 0.0f, 0.0f, one_channel ? 1.0f : 0.0f};
+}
+
+template <class Derived>
+inline TextureView TextureMethods<Derived>::self() const noexcept {
+    return static_cast<const Derived&>(*this).view();
+}
+
+template <class Derived>
+inline glm::vec4 TextureMethods<Derived>::Load(glm::ivec3 location) const noexcept {
+    const TextureView tex = self();
+    if (!tex.bound()) return glm::vec4(0.0f);
+    const raster::Surface& level0 = tex.levels()[0];
+    if (location.z < 0 || location.z >= tex.mip_levels()) return out_of_range_texel(level0.format());
+    const raster::Surface& s = tex.levels()[std::size_t(location.z)];
+    if (unsigned(location.x) >= unsigned(s.width()) || unsigned(location.y) >= unsigned(s.height())) {
+        return out_of_range_texel(s.format());
+    }
+    return s.load(location.x, location.y);
+}
+
+template <class Derived>
+inline void TextureMethods<Derived>::GetDimensions(int mip, int& width, int& height, int& levels) const noexcept {
+    const TextureView tex = self();
+    levels = tex.mip_levels();
+    if (mip < 0 || mip >= levels) {
+        width = 0;
+        height = 0;
+        return;
+    }
+    width = tex.levels()[std::size_t(mip)].width();
+    height = tex.levels()[std::size_t(mip)].height();
+}
+
+template <class Derived>
+inline void TextureMethods<Derived>::GetDimensions(int& width, int& height) const noexcept {
+    int levels = 0;
+    GetDimensions(0, width, height, levels);
+}
+
+template <class Derived>
+inline glm::vec4 TextureMethods<Derived>::Sample(const SamplerState& sampler, glm::vec2 uv, glm::vec2 ddx_uv,
+                                                 glm::vec2 ddy_uv) const noexcept {
+    return SampleGrad(sampler, uv, ddx_uv, ddy_uv);
+}
+
+template <class Derived>
+inline glm::vec4 TextureMethods<Derived>::SampleLevel(const SamplerState& sampler, glm::vec2 uv,
+                                                      float lod) const noexcept {
+    return sample_lod(self(), sampler, uv, bias_and_clamp_lod(lod, sampler));
+}
+
+template <class Derived>
+inline glm::vec4 TextureMethods<Derived>::SampleGrad(const SamplerState& sampler, glm::vec2 uv, glm::vec2 ddx_uv,
+                                                     glm::vec2 ddy_uv) const noexcept {
+    const TextureView tex = self();
+    if (!tex.bound()) return glm::vec4(0.0f);
+    const float lod = lod_from_gradients(ddx_uv, ddy_uv, tex.width(), tex.height());
+    return sample_lod(tex, sampler, uv, bias_and_clamp_lod(lod, sampler));
+}
+
+template <class Derived>
+inline float TextureMethods<Derived>::SampleCmp(const SamplerState& sampler, glm::vec2 uv, float compare_value,
+                                                glm::vec2 ddx_uv, glm::vec2 ddy_uv) const noexcept {
+    const TextureView tex = self();
+    if (!tex.bound()) return 0.0f;
+    const float lod = lod_from_gradients(ddx_uv, ddy_uv, tex.width(), tex.height());
+    return sample_cmp_lod(tex, sampler, uv, compare_value, bias_and_clamp_lod(lod, sampler));
+}
+
+template <class Derived>
+inline float TextureMethods<Derived>::SampleCmpLevelZero(const SamplerState& sampler, glm::vec2 uv,
+                                                         float compare_value) const noexcept {
+    return sample_cmp_lod(self(), sampler, uv, compare_value, bias_and_clamp_lod(0.0f, sampler));
+}
+
+template <class Derived>
+inline float TextureMethods<Derived>::CalculateLevelOfDetail(const SamplerState& sampler, glm::vec2 ddx_uv,
+                                                             glm::vec2 ddy_uv) const noexcept {
+    const TextureView tex = self();
+    if (!tex.bound()) return 0.0f;
+    const float lod =
+        bias_and_clamp_lod(lod_from_gradients(ddx_uv, ddy_uv, tex.width(), tex.height()), sampler);
+    return d3d_max(0.0f, d3d_min(float(tex.mip_levels() - 1), lod));
+}
+
+template <class Derived>
+inline float TextureMethods<Derived>::CalculateLevelOfDetailUnclamped(glm::vec2 ddx_uv,
+                                                                      glm::vec2 ddy_uv) const noexcept {
+    const TextureView tex = self();
+    if (!tex.bound()) return 0.0f;
+    return lod_from_gradients(ddx_uv, ddy_uv, tex.width(), tex.height());
+}
+
+}  // namespace detail
+
+// Free-function forms, texture first, as in `Sample(tex, sampler, uv, ddx_uv, ddy_uv)`.
+// `tex` may be a TextureView, a Texture2D or a raster::Surface (not a temporary).
+
+inline glm::vec4 Load(const TextureView& tex, glm::ivec3 location) noexcept { return tex.Load(location); }
+
+inline glm::vec4 Sample(const TextureView& tex, const SamplerState& sampler, glm::vec2 uv, glm::vec2 ddx_uv,
+                        glm::vec2 ddy_uv) noexcept {
+    return tex.Sample(sampler, uv, ddx_uv, ddy_uv);
+}
+
+inline glm::vec4 SampleLevel(const TextureView& tex, const SamplerState& sampler, glm::vec2 uv, float lod) noexcept {
+    return tex.SampleLevel(sampler, uv, lod);
+}
+
+inline glm::vec4 SampleGrad(const TextureView& tex, const SamplerState& sampler, glm::vec2 uv, glm::vec2 ddx_uv,
+                            glm::vec2 ddy_uv) noexcept {
+    return tex.SampleGrad(sampler, uv, ddx_uv, ddy_uv);
+}
+
+inline float SampleCmp(const TextureView& tex, const SamplerState& sampler, glm::vec2 uv, float compare_value,
+                       glm::vec2 ddx_uv, glm::vec2 ddy_uv) noexcept {
+    return tex.SampleCmp(sampler, uv, compare_value, ddx_uv, ddy_uv);
+}
+
+inline float SampleCmpLevelZero(const TextureView& tex, const SamplerState& sampler, glm::vec2 uv,
+                                float compare_value) noexcept {
+    return tex.SampleCmpLevelZero(sampler, uv, compare_value);
+}
+
+}  // namespace tessera::pipeline
