@@ -5,6 +5,9 @@ namespace tessera::pipeline {
 DrawStats& DrawStats::operator+=(const DrawStats& o) {
     vertices_shaded += o.vertices_shaded;
     primitives += o.primitives;
+    patches_culled += o.patches_culled;
+    domain_points += o.domain_points;
+    geometry_out += o.geometry_out;
     non_finite += o.non_finite;
     clipped_away += o.clipped_away;
     culled += o.culled;

@@ -18,6 +18,7 @@
 
 #include "pipeline/front_end.hpp"
 #include "pipeline/input_assembler.hpp"
+#include "pipeline/stages.hpp"
 #include "raster/clipper.hpp"
 #include "raster/output_merger.hpp"
 #include "raster/primitive_buffer.hpp"
@@ -87,7 +88,10 @@ private:
 /// Counts of a draw, for --stats and tests.
 struct DrawStats {
     std::uint64_t vertices_shaded = 0;
-    std::uint64_t primitives = 0;     ///< assembled
+    std::uint64_t primitives = 0;     ///< assembled (patches, with tessellation)
+    std::uint64_t patches_culled = 0; ///< by the tessellator: an outer factor <= 0 or NaN
+    std::uint64_t domain_points = 0;  ///< domain-stage invocations
+    std::uint64_t geometry_out = 0;   ///< primitives the geometry stage emitted
     std::uint64_t non_finite = 0;     ///< dropped for a NaN or infinite position
     std::uint64_t clipped_away = 0;
     std::uint64_t culled = 0;         ///< by facing or zero area
@@ -154,6 +158,21 @@ template <class S, class P>
 struct pixel_result<S, P> {
     using type = decltype(std::declval<const S&>().pixel(std::declval<const P&>()));
 };
+/// The output type of the last stage before the rasterizer: geometry, else domain, else vertex.
+template <class S, class VOut>
+struct last_stage {
+    using type = VOut;
+};
+template <class S, class VOut>
+    requires(HasGeometryStage<S>)
+struct last_stage<S, VOut> {
+    using type = typename GeometryTypes<S>::Out;
+};
+template <class S, class VOut>
+    requires(!HasGeometryStage<S> && HasTessellation<S, VOut>)
+struct last_stage<S, VOut> {
+    using type = typename TessellationTypes<S, VOut>::DomainOut;
+};
 }  // namespace detail
 
 /// Draws with a shader: a struct with `Out vertex(const Vertex&) const` and optionally a pixel
@@ -187,7 +206,6 @@ private:
                      int height, DrawStats& stats);
 
     Assembly assembly_;
-    std::vector<float> shaded_;
     raster::ClipBuffer clip_scratch_;
     raster::PrimitiveBuffer primitives_;
     raster::TileBins bins_;
@@ -200,46 +218,124 @@ DrawStats Renderer::draw(const Shader& shader, std::span<const Vertex> vertices,
                          const DrawArgs& args, const PipelineState& state, const RenderTargets& targets) {
     static_assert(HasVertexStage<Shader, Vertex>,
                   "the shader has no `vertex(const Vertex&) const` stage taking this vertex type");
-    using Out = std::decay_t<decltype(shader.vertex(std::declval<const Vertex&>()))>;
-    static_assert(StageVertex<Out>,
-                  "a vertex stage's output must be trivially copyable floats with SV_Position (glm::vec4) first");
-    constexpr int stride = int(sizeof(Out) / sizeof(float));
+    using VOut = std::decay_t<decltype(shader.vertex(std::declval<const Vertex&>()))>;
+    static_assert(std::is_trivially_copyable_v<VOut>, "a vertex stage's output must be trivially copyable");
+    using Last = typename detail::last_stage<Shader, VOut>::type;
+    static_assert(StageVertex<Last>,
+                  "the last stage before the rasterizer must output trivially copyable floats with SV_Position "
+                  "(glm::vec4) first");
+    constexpr bool tessellates = HasTessellation<Shader, VOut>;
 
     const auto [width, height] = validate_targets(targets);
     raster::validate(state.viewport);
-    if (state.topology.kind == Topology::PatchList) {
+    if constexpr (tessellates) {
+        if (state.topology.kind != Topology::PatchList || state.topology.control_points != Shader::input_control_points) {
+            throw std::invalid_argument(shader_name<Shader>() + " takes patches of " +
+                                        std::to_string(Shader::input_control_points) +
+                                        " control points; the draw's topology must be that patch list");
+        }
+    } else if (state.topology.kind == Topology::PatchList) {
         throw std::invalid_argument("a patch-list topology needs a shader with hull and domain stages");
     }
     assemble(state.topology, indices, args, vertices.size(), assembly_);
 
     DrawStats stats;
     // Vertex stage: once per distinct index.
-    shaded_.resize(assembly_.shade.size() * std::size_t(stride));
-    for (std::size_t i = 0; i < assembly_.shade.size(); ++i) {
-        const Out out = shader.vertex(vertices[assembly_.shade[i]]);
-        std::memcpy(shaded_.data() + i * std::size_t(stride), &out, sizeof(Out));
-    }
+    std::vector<VOut> shaded(assembly_.shade.size());
+    for (std::size_t i = 0; i < assembly_.shade.size(); ++i) shaded[i] = shader.vertex(vertices[assembly_.shade[i]]);
     stats.vertices_shaded = assembly_.shade.size();
 
     const raster::Rect clip = raster::viewport_rect(state.viewport, width, height);
+    constexpr int stride = int(sizeof(Last) / sizeof(float));
     primitives_.reset(stride - 4, clip, state.rasterizer);
     const raster::GuardBand band = raster::guard_band(state.viewport);
-    const int per = assembly_.vertices_per_primitive;
     FrontEndCounters counters;
-    const std::size_t count = assembly_.primitives.size() / std::size_t(per);
-    for (std::size_t p = 0; p < count; ++p) {
-        const float* corners[3];
-        for (int k = 0; k < per; ++k) {
-            corners[k] = shaded_.data() + std::size_t(assembly_.primitives[p * std::size_t(per) + std::size_t(k)]) *
-                                              std::size_t(stride);
+
+    // The rasterizer's input: clip, divide, viewport, setup.
+    const auto rasterize_primitive = [&](const Last* const* corners, int k, std::uint32_t id) {
+        const float* floats[3];
+        for (int i = 0; i < k; ++i) floats[i] = reinterpret_cast<const float*>(corners[i]);
+        clip_and_setup(std::span<const float* const>(floats, std::size_t(k)), stride, id, state.viewport, band,
+                       clip_scratch_, primitives_, counters);
+    };
+    // The geometry stage, where the shader has one.
+    [[maybe_unused]] std::vector<Last> emitted;
+    const auto geometry_stage = [&]<class T>(const T* const* corners, int k, std::uint32_t id) {
+        if constexpr (HasGeometryStage<Shader>) {
+            using G = GeometryTypes<Shader>;
+            static_assert(std::is_same_v<typename G::Input, T>,
+                          "the geometry stage's input must be the previous stage's output type");
+            if (k != G::input_vertices) {
+                throw std::invalid_argument(shader_name<Shader>() + "'s geometry stage takes primitives of " +
+                                            std::to_string(G::input_vertices) + " vertices, the draw makes " +
+                                            std::to_string(k));
+            }
+            std::array<T, std::size_t(G::input_vertices)> primitive;
+            for (int i = 0; i < G::input_vertices; ++i) primitive[std::size_t(i)] = *corners[i];
+            emitted.clear();
+            const std::string name = shader_name<Shader>();
+            typename G::Stream stream(emitted, Shader::max_vertex_count, name);
+            shader.geometry(primitive, stream);
+            constexpr int per = G::Stream::vertices_per_primitive;
+            for (std::size_t v = 0; v + per <= emitted.size(); v += per) {
+                const Last* out[3] = {&emitted[v], &emitted[v + (per > 1 ? 1 : 0)], &emitted[v + (per > 2 ? 2 : 0)]};
+                rasterize_primitive(out, per, id);
+                ++stats.geometry_out;
+            }
+        } else {
+            rasterize_primitive(corners, k, id);
         }
-        clip_and_setup(std::span<const float* const>(corners, std::size_t(per)), stride, std::uint32_t(p),
-                       state.viewport, band, clip_scratch_, primitives_, counters);
-    }
+    };
+
+    const int per = assembly_.vertices_per_primitive;
+    const std::size_t count = assembly_.primitives.size() / std::size_t(per);
     stats.primitives = count;
+    if constexpr (tessellates) {
+        using TT = TessellationTypes<Shader, VOut>;
+        using DOut = typename TT::DomainOut;
+        TessellatorOutput tessellated;
+        std::vector<DOut> domain_out;
+        for (std::size_t p = 0; p < count; ++p) {
+            typename TT::Input in;
+            for (int i = 0; i < Shader::input_control_points; ++i) {
+                in[std::size_t(i)] = shaded[assembly_.primitives[p * std::size_t(per) + std::size_t(i)]];
+            }
+            typename TT::Output out;
+            for (int i = 0; i < Shader::output_control_points; ++i) out[std::size_t(i)] = shader.hull(in, i);
+            const auto constants = shader.patch_constants(in);
+            const std::span<const float> edges(constants.edges);
+            std::span<const float> inside;
+            if constexpr (requires { constants.inside; }) inside = std::span<const float>(constants.inside);
+            tessellate(Shader::tessellation_domain, Shader::partitioning, Shader::output_topology, edges, inside, tessellated);
+            if (tessellated.culled) {
+                ++stats.patches_culled;
+                continue;
+            }
+            domain_out.clear();
+            for (const glm::vec3& point : tessellated.points) {
+                typename TT::Location location;
+                if constexpr (Shader::tessellation_domain == Domain::Tri) location = point;
+                else location = glm::vec2(point);
+                domain_out.push_back(shader.domain(constants, location, out));
+            }
+            stats.domain_points += tessellated.points.size();
+            const int k = int(indices_per_primitive(Shader::output_topology));
+            for (std::size_t i = 0; i + std::size_t(k) <= tessellated.indices.size(); i += std::size_t(k)) {
+                const DOut* corners[3];
+                for (int c = 0; c < k; ++c) corners[c] = &domain_out[tessellated.indices[i + std::size_t(c)]];
+                geometry_stage(corners, k, std::uint32_t(p));
+            }
+        }
+    } else {
+        for (std::size_t p = 0; p < count; ++p) {
+            const VOut* corners[3];
+            for (int k = 0; k < per; ++k) corners[k] = &shaded[assembly_.primitives[p * std::size_t(per) + std::size_t(k)]];
+            geometry_stage(corners, per, std::uint32_t(p));
+        }
+    }
     stats.non_finite = counters.non_finite;
     stats.clipped_away = counters.clipped_away;
-    shade_tiles<Shader, Out>(shader, state, targets, width, height, stats);
+    shade_tiles<Shader, Last>(shader, state, targets, width, height, stats);
     return stats;
 }
 
