@@ -66,7 +66,7 @@ raster::Surface render_test_scene(const TestSceneOptions& options, pipeline::Ren
     state.rasterizer.fill = options.wireframe ? raster::FillMode::Wireframe : raster::FillMode::Solid;
 
     CheckerLitShader shader;
-    shader.view = glm::lookAt(glm::vec3(0.0f, 4.0f, -8.0f), glm::vec3(0.0f, 0.5f, 0.0f), glm::vec3(0.0f, 1.0f, 0.0f));
+    shader.view = glm::lookAt(options.eye, options.eye + options.forward, glm::vec3(0.0f, 1.0f, 0.0f));
     shader.projection =
         glm::perspective(glm::pi<float>() / 4.0f, float(options.width) / float(options.height), 1.0f, 100.0f);
     shader.light_direction = glm::normalize(glm::vec3(0.6f, -1.0f, 0.4f));

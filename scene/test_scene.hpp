@@ -2,6 +2,8 @@
 // snowfield is being built: a ground plane, a cube and a sphere under one directional light.
 #pragma once
 
+#include <glm/vec3.hpp>
+
 #include "pipeline/pipeline.hpp"
 #include "raster/surface.hpp"
 
@@ -11,6 +13,8 @@ struct TestSceneOptions {
     int width = 1280;
     int height = 720;
     bool wireframe = false;
+    glm::vec3 eye{0.0f, 4.0f, -8.0f};
+    glm::vec3 forward{0.0f, -0.45f, 1.0f};
 };
 
 /// Renders the test scene into a new R8G8B8A8_UNORM surface. Throws std::invalid_argument for
