@@ -36,7 +36,7 @@ struct Sample {
     std::array<float, max_attributes> a;
 };
 
-/// Records every covered pixel; single-threaded draws keep the record deterministic.
+/// Records every covered pixel; the renderer runs on one thread, so the record needs no lock.
 struct RecordingShader {
     std::vector<Sample>* samples;
     const std::vector<std::uint32_t>* original_index;
@@ -160,7 +160,7 @@ json run_case(const json& c, std::size_t index) {
     pipeline::RenderTargets targets;
     targets.color[0] = &target;
     std::vector<Sample> samples;
-    pipeline::Renderer renderer;
+    pipeline::Renderer renderer({1});  // one thread: the recording shader appends to one vector
     if (!clip_vertices.empty()) {
         renderer.draw(RecordingShader{&samples, &clip_index}, std::span<const DumpVertex>(clip_vertices), state, targets);
     }

@@ -16,6 +16,38 @@ DrawStats& DrawStats::operator+=(const DrawStats& o) {
     return *this;
 }
 
+Renderer::Renderer(RendererOptions options) : options_(options), pool_(options.threads) {
+    if (options.tile_size < 8 || options.tile_size > 4096 || options.tile_size % 8 != 0) {
+        throw std::invalid_argument("tile size " + std::to_string(options.tile_size) +
+                                    ": must be a multiple of 8 from 8 to 4096");
+    }
+    workers_.resize(std::size_t(pool_.size()));
+}
+
+void Renderer::prepare_chunks(std::size_t count, int attribute_count, const raster::Rect& clip,
+                              const raster::RasterizerState& state) {
+    if (chunks_.size() < count) chunks_.resize(count);
+    for (std::size_t c = 0; c < count; ++c) {
+        Chunk& chunk = chunks_[c];
+        chunk.primitives.reset(attribute_count, clip, state);
+        chunk.counters = {};
+        chunk.patches_culled = chunk.domain_points = chunk.geometry_out = 0;
+    }
+    primitives_.reset(attribute_count, clip, state);
+}
+
+void Renderer::merge_chunks(std::size_t count, DrawStats& stats) {
+    for (std::size_t c = 0; c < count; ++c) {
+        const Chunk& chunk = chunks_[c];
+        primitives_.append(chunk.primitives);
+        stats.non_finite += chunk.counters.non_finite;
+        stats.clipped_away += chunk.counters.clipped_away;
+        stats.patches_culled += chunk.patches_culled;
+        stats.domain_points += chunk.domain_points;
+        stats.geometry_out += chunk.geometry_out;
+    }
+}
+
 std::pair<int, int> validate_targets(const RenderTargets& targets) {
     int width = 0, height = 0;
     const auto check = [&](const raster::Surface& s, const std::string& slot) {

@@ -3,6 +3,7 @@
 // tiled back end. A stage the shader leaves out costs nothing.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -25,6 +26,7 @@
 #include "raster/rasterize.hpp"
 #include "raster/state.hpp"
 #include "raster/surface.hpp"
+#include "raster/thread_pool.hpp"
 
 namespace tessera::pipeline {
 
@@ -175,13 +177,31 @@ struct last_stage<S, VOut> {
 };
 }  // namespace detail
 
+/// How a Renderer runs: worker threads (0: the hardware's concurrency) and the edge of its
+/// square screen tiles in pixels (even).
+struct RendererOptions {
+    int threads = 0;
+    int tile_size = raster::TileBins::default_tile_size;
+};
+
 /// Draws with a shader: a struct with `Out vertex(const Vertex&) const` and optionally a pixel
 /// stage `R pixel(const Out&) const` or `R pixel(const Out&, const PixelContext<Out>&) const`,
 /// where R is glm::vec4, PixelOutput<N>, or either in std::optional (nullopt discards, as HLSL's
-/// clip). Without a pixel stage only depth is written. A Renderer keeps its arenas between
-/// draws, so that a steady state allocates nothing; each draw is finished when draw() returns.
+/// clip). Without a pixel stage only depth is written. Hull/domain and geometry stages are
+/// optional too (pipeline/stages.hpp).
+///
+/// A Renderer owns its worker pool and keeps its arenas between draws, so that a steady state
+/// allocates nothing. The front end runs in chunks of primitives of a fixed size and the back
+/// end in screen tiles, each tile by one thread with its primitives in submission order: the
+/// output is the same for any thread count. Each draw is finished when draw() returns, so a
+/// target written by one draw can be sampled by the next.
 class Renderer {
 public:
+    explicit Renderer(RendererOptions options = {});
+
+    int threads() const { return pool_.size(); }
+    int tile_size() const { return options_.tile_size; }
+
     template <class Shader, class Vertex>
     DrawStats draw(const Shader& shader, std::span<const Vertex> vertices, const IndexBuffer& indices,
                    const DrawArgs& args, const PipelineState& state, const RenderTargets& targets);
@@ -201,15 +221,49 @@ public:
                                 const PipelineState& state, const RenderTargets& targets);
 
 private:
+    /// Front-end work of one chunk: its own primitives, merged in chunk order.
+    struct Chunk {
+        raster::PrimitiveBuffer primitives;
+        FrontEndCounters counters;
+        std::uint64_t patches_culled = 0, domain_points = 0, geometry_out = 0;
+    };
+    /// What one thread reuses from draw to draw.
+    struct Worker {
+        raster::ClipBuffer clip;
+        TessellatorOutput tessellated;
+        std::vector<std::byte> domain_out, emitted;
+        std::uint64_t pixels_shaded = 0;
+    };
+
+    /// n objects of a trivially copyable T in reused bytes (implicitly created, C++20).
+    template <class T>
+    static T* scratch(std::vector<std::byte>& bytes, std::size_t n) {
+        if (bytes.size() < n * sizeof(T)) bytes.resize(n * sizeof(T));
+        return reinterpret_cast<T*>(bytes.data());
+    }
+
+    void prepare_chunks(std::size_t count, int attribute_count, const raster::Rect& clip,
+                        const raster::RasterizerState& state);
+    void merge_chunks(std::size_t count, DrawStats& stats);
+
     template <class Shader, class PixelIn>
     void shade_tiles(const Shader& shader, const PipelineState& state, const RenderTargets& targets, int width,
                      int height, DrawStats& stats);
 
+    RendererOptions options_;
+    raster::ThreadPool pool_;
     Assembly assembly_;
-    raster::ClipBuffer clip_scratch_;
+    std::vector<std::byte> shaded_;
+    std::vector<Chunk> chunks_;
+    std::vector<Worker> workers_;
     raster::PrimitiveBuffer primitives_;
     raster::TileBins bins_;
 };
+
+/// Primitives per front-end chunk: fixed, so that the work split never depends on the threads.
+inline constexpr std::size_t primitives_per_chunk = 512;
+inline constexpr std::size_t patches_per_chunk = 16;
+inline constexpr std::size_t vertices_per_chunk = 1024;
 
 // ---------------------------------------------------------------------------------------------
 
@@ -240,101 +294,111 @@ DrawStats Renderer::draw(const Shader& shader, std::span<const Vertex> vertices,
     assemble(state.topology, indices, args, vertices.size(), assembly_);
 
     DrawStats stats;
-    // Vertex stage: once per distinct index.
-    std::vector<VOut> shaded(assembly_.shade.size());
-    for (std::size_t i = 0; i < assembly_.shade.size(); ++i) shaded[i] = shader.vertex(vertices[assembly_.shade[i]]);
-    stats.vertices_shaded = assembly_.shade.size();
+    // Vertex stage: once per distinct index, in parallel pieces.
+    const std::size_t distinct = assembly_.shade.size();
+    VOut* shaded = scratch<VOut>(shaded_, distinct);
+    pool_.parallel_for((distinct + vertices_per_chunk - 1) / vertices_per_chunk, [&](std::size_t piece, int) {
+        const std::size_t end = std::min(distinct, (piece + 1) * vertices_per_chunk);
+        for (std::size_t i = piece * vertices_per_chunk; i < end; ++i) shaded[i] = shader.vertex(vertices[assembly_.shade[i]]);
+    });
+    stats.vertices_shaded = distinct;
 
     const raster::Rect clip = raster::viewport_rect(state.viewport, width, height);
     constexpr int stride = int(sizeof(Last) / sizeof(float));
-    primitives_.reset(stride - 4, clip, state.rasterizer);
     const raster::GuardBand band = raster::guard_band(state.viewport);
-    FrontEndCounters counters;
-
-    // The rasterizer's input: clip, divide, viewport, setup.
-    const auto rasterize_primitive = [&](const Last* const* corners, int k, std::uint32_t id) {
-        const float* floats[3];
-        for (int i = 0; i < k; ++i) floats[i] = reinterpret_cast<const float*>(corners[i]);
-        clip_and_setup(std::span<const float* const>(floats, std::size_t(k)), stride, id, state.viewport, band,
-                       clip_scratch_, primitives_, counters);
-    };
-    // The geometry stage, where the shader has one.
-    [[maybe_unused]] std::vector<Last> emitted;
-    const auto geometry_stage = [&]<class T>(const T* const* corners, int k, std::uint32_t id) {
-        if constexpr (HasGeometryStage<Shader>) {
-            using G = GeometryTypes<Shader>;
-            static_assert(std::is_same_v<typename G::Input, T>,
-                          "the geometry stage's input must be the previous stage's output type");
-            if (k != G::input_vertices) {
-                throw std::invalid_argument(shader_name<Shader>() + "'s geometry stage takes primitives of " +
-                                            std::to_string(G::input_vertices) + " vertices, the draw makes " +
-                                            std::to_string(k));
-            }
-            std::array<T, std::size_t(G::input_vertices)> primitive;
-            for (int i = 0; i < G::input_vertices; ++i) primitive[std::size_t(i)] = *corners[i];
-            emitted.clear();
-            const std::string name = shader_name<Shader>();
-            typename G::Stream stream(emitted, Shader::max_vertex_count, name);
-            shader.geometry(primitive, stream);
-            constexpr int per = G::Stream::vertices_per_primitive;
-            for (std::size_t v = 0; v + per <= emitted.size(); v += per) {
-                const Last* out[3] = {&emitted[v], &emitted[v + (per > 1 ? 1 : 0)], &emitted[v + (per > 2 ? 2 : 0)]};
-                rasterize_primitive(out, per, id);
-                ++stats.geometry_out;
-            }
-        } else {
-            rasterize_primitive(corners, k, id);
-        }
-    };
-
     const int per = assembly_.vertices_per_primitive;
     const std::size_t count = assembly_.primitives.size() / std::size_t(per);
     stats.primitives = count;
-    if constexpr (tessellates) {
-        using TT = TessellationTypes<Shader, VOut>;
-        using DOut = typename TT::DomainOut;
-        TessellatorOutput tessellated;
-        std::vector<DOut> domain_out;
-        for (std::size_t p = 0; p < count; ++p) {
-            typename TT::Input in;
-            for (int i = 0; i < Shader::input_control_points; ++i) {
-                in[std::size_t(i)] = shaded[assembly_.primitives[p * std::size_t(per) + std::size_t(i)]];
+    const std::size_t chunk_size = tessellates ? patches_per_chunk : primitives_per_chunk;
+    const std::size_t chunk_count = (count + chunk_size - 1) / chunk_size;
+    prepare_chunks(chunk_count, stride - 4, clip, state.rasterizer);
+    const std::string name = shader_name<Shader>();
+
+    pool_.parallel_for(chunk_count, [&](std::size_t c, int worker_index) {
+        Chunk& chunk = chunks_[c];
+        Worker& worker = workers_[std::size_t(worker_index)];
+        // The rasterizer's input: clip, divide, viewport, setup.
+        const auto rasterize_primitive = [&](const Last* const* corners, int k, std::uint32_t id) {
+            const float* floats[3];
+            for (int i = 0; i < k; ++i) floats[i] = reinterpret_cast<const float*>(corners[i]);
+            clip_and_setup(std::span<const float* const>(floats, std::size_t(k)), stride, id, state.viewport, band,
+                           worker.clip, chunk.primitives, chunk.counters);
+        };
+        // The geometry stage, where the shader has one.
+        const auto geometry_stage = [&]<class T>(const T* const* corners, int k, std::uint32_t id) {
+            if constexpr (HasGeometryStage<Shader>) {
+                using G = GeometryTypes<Shader>;
+                static_assert(std::is_same_v<typename G::Input, T>,
+                              "the geometry stage's input must be the previous stage's output type");
+                if (k != G::input_vertices) {
+                    throw std::invalid_argument(name + "'s geometry stage takes primitives of " +
+                                                std::to_string(G::input_vertices) + " vertices, the draw makes " +
+                                                std::to_string(k));
+                }
+                std::array<T, std::size_t(G::input_vertices)> primitive;
+                for (int i = 0; i < G::input_vertices; ++i) primitive[std::size_t(i)] = *corners[i];
+                Last* emitted = scratch<Last>(worker.emitted, G::Stream::capacity_for(Shader::max_vertex_count));
+                typename G::Stream stream(emitted, Shader::max_vertex_count, name);
+                shader.geometry(primitive, stream);
+                constexpr int out_per = G::Stream::vertices_per_primitive;
+                for (std::size_t v = 0; v + out_per <= stream.size(); v += out_per) {
+                    const Last* out[3] = {&emitted[v], &emitted[v + (out_per > 1 ? 1 : 0)],
+                                          &emitted[v + (out_per > 2 ? 2 : 0)]};
+                    rasterize_primitive(out, out_per, id);
+                    ++chunk.geometry_out;
+                }
+            } else {
+                rasterize_primitive(corners, k, id);
             }
-            typename TT::Output out;
-            for (int i = 0; i < Shader::output_control_points; ++i) out[std::size_t(i)] = shader.hull(in, i);
-            const auto constants = shader.patch_constants(in);
-            const std::span<const float> edges(constants.edges);
-            std::span<const float> inside;
-            if constexpr (requires { constants.inside; }) inside = std::span<const float>(constants.inside);
-            tessellate(Shader::tessellation_domain, Shader::partitioning, Shader::output_topology, edges, inside, tessellated);
-            if (tessellated.culled) {
-                ++stats.patches_culled;
-                continue;
+        };
+
+        const std::size_t first = c * chunk_size, last = std::min(count, first + chunk_size);
+        if constexpr (tessellates) {
+            using TT = TessellationTypes<Shader, VOut>;
+            using DOut = typename TT::DomainOut;
+            for (std::size_t p = first; p < last; ++p) {
+                typename TT::Input in;
+                for (int i = 0; i < Shader::input_control_points; ++i) {
+                    in[std::size_t(i)] = shaded[assembly_.primitives[p * std::size_t(per) + std::size_t(i)]];
+                }
+                typename TT::Output out;
+                for (int i = 0; i < Shader::output_control_points; ++i) out[std::size_t(i)] = shader.hull(in, i);
+                const auto constants = shader.patch_constants(in);
+                const std::span<const float> edges(constants.edges);
+                std::span<const float> inside;
+                if constexpr (requires { constants.inside; }) inside = std::span<const float>(constants.inside);
+                tessellate(Shader::tessellation_domain, Shader::partitioning, Shader::output_topology, edges, inside,
+                           worker.tessellated);
+                if (worker.tessellated.culled) {
+                    ++chunk.patches_culled;
+                    continue;
+                }
+                const auto& points = worker.tessellated.points;
+                DOut* domain_out = scratch<DOut>(worker.domain_out, points.size());
+                for (std::size_t i = 0; i < points.size(); ++i) {
+                    typename TT::Location location;
+                    if constexpr (Shader::tessellation_domain == Domain::Tri) location = points[i];
+                    else location = glm::vec2(points[i]);
+                    domain_out[i] = shader.domain(constants, location, out);
+                }
+                chunk.domain_points += points.size();
+                const auto& indices = worker.tessellated.indices;
+                const int k = int(indices_per_primitive(Shader::output_topology));
+                for (std::size_t i = 0; i + std::size_t(k) <= indices.size(); i += std::size_t(k)) {
+                    const DOut* corners[3];
+                    for (int j = 0; j < k; ++j) corners[j] = &domain_out[indices[i + std::size_t(j)]];
+                    geometry_stage(corners, k, std::uint32_t(p));
+                }
             }
-            domain_out.clear();
-            for (const glm::vec3& point : tessellated.points) {
-                typename TT::Location location;
-                if constexpr (Shader::tessellation_domain == Domain::Tri) location = point;
-                else location = glm::vec2(point);
-                domain_out.push_back(shader.domain(constants, location, out));
-            }
-            stats.domain_points += tessellated.points.size();
-            const int k = int(indices_per_primitive(Shader::output_topology));
-            for (std::size_t i = 0; i + std::size_t(k) <= tessellated.indices.size(); i += std::size_t(k)) {
-                const DOut* corners[3];
-                for (int c = 0; c < k; ++c) corners[c] = &domain_out[tessellated.indices[i + std::size_t(c)]];
-                geometry_stage(corners, k, std::uint32_t(p));
+        } else {
+            for (std::size_t p = first; p < last; ++p) {
+                const VOut* corners[3];
+                for (int k = 0; k < per; ++k) corners[k] = &shaded[assembly_.primitives[p * std::size_t(per) + std::size_t(k)]];
+                geometry_stage(corners, per, std::uint32_t(p));
             }
         }
-    } else {
-        for (std::size_t p = 0; p < count; ++p) {
-            const VOut* corners[3];
-            for (int k = 0; k < per; ++k) corners[k] = &shaded[assembly_.primitives[p * std::size_t(per) + std::size_t(k)]];
-            geometry_stage(corners, per, std::uint32_t(p));
-        }
-    }
-    stats.non_finite = counters.non_finite;
-    stats.clipped_away = counters.clipped_away;
+    });
+    merge_chunks(chunk_count, stats);
     shade_tiles<Shader, Last>(shader, state, targets, width, height, stats);
     return stats;
 }
@@ -390,15 +454,17 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
     const raster::SetupStats& setup = primitives_.stats();
     stats.rasterized += setup.triangles + setup.lines + setup.points;
 
-    bins_.bin(primitives_, width, height);
+    bins_.bin(primitives_, width, height, options_.tile_size);
+    for (Worker& w : workers_) w.pixels_shaded = 0;
     raster::Surface* depth = state.depth.enable ? targets.depth : nullptr;
     const bool depth_writes = depth && state.depth.write;
     const float min_depth = state.viewport.min_depth, max_depth = state.viewport.max_depth;
     const auto primitives = primitives_.primitives();
 
-    for (int tile = 0; tile < bins_.tile_count(); ++tile) {
-        const raster::Rect rect = bins_.tile_rect(tile);
-        for (const std::uint32_t index : bins_.tile(tile)) {
+    pool_.parallel_for(std::size_t(bins_.tile_count()), [&](std::size_t tile, int worker_index) {
+        std::uint64_t& pixels_shaded = workers_[std::size_t(worker_index)].pixels_shaded;
+        const raster::Rect rect = bins_.tile_rect(int(tile));
+        for (const std::uint32_t index : bins_.tile(int(tile))) {
             const raster::PrimitiveSetup& prim = primitives[index];
             const float* planes = primitives_.planes(prim);
             raster::rasterize(prim, rect, [&](const raster::QuadFragment& q) {
@@ -444,7 +510,7 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
                     }
                     for (int lane = 0; lane < 4; ++lane) {
                         if (!(mask & (1u << lane))) continue;
-                        ++stats.pixels_shaded;
+                        ++pixels_shaded;
                         const auto result = [&] {
                             if constexpr (HasPixelStageWithContext<Shader, PixelIn>) {
                                 const PixelContext<PixelIn> context(quad, lane, prim.front_face, prim.primitive_id);
@@ -471,11 +537,12 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
                         }
                     }
                 } else {
-                    stats.pixels_shaded += unsigned(__builtin_popcount(mask));
+                    pixels_shaded += unsigned(__builtin_popcount(mask));
                 }
             });
         }
-    }
+    });
+    for (const Worker& w : workers_) stats.pixels_shaded += w.pixels_shaded;
 }
 
 }  // namespace tessera::pipeline

@@ -11,7 +11,7 @@
 #include <string>
 #include <type_traits>
 #include <typeinfo>
-#include <vector>
+#include <string_view>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -88,17 +88,23 @@ struct TessellationTypes {
 
 enum class StreamTopology : std::uint8_t { Point = 1, Line = 2, Triangle = 3 };
 
-/// The GS output stream: Append and RestartStrip as in HLSL. Throws std::runtime_error
-/// naming the shader when more than its declared maximum vertex count is appended.
+/// The GS output stream: Append and RestartStrip as in HLSL; strips become lists in the
+/// caller's buffer. Throws std::runtime_error naming the shader when more than its declared
+/// maximum vertex count is appended.
 template <class V, StreamTopology T>
 class Stream {
 public:
     using Vertex = V;
     static constexpr StreamTopology topology = T;
     static constexpr int vertices_per_primitive = int(T);
+    /// List vertices that max_vertex_count appended vertices can make.
+    static constexpr std::size_t capacity_for(int max_vertex_count) {
+        const std::size_t n = std::size_t(max_vertex_count < 0 ? 0 : max_vertex_count);
+        return T == StreamTopology::Point ? n : T == StreamTopology::Line ? 2 * (n > 1 ? n - 1 : 0) : 3 * (n > 2 ? n - 2 : 0);
+    }
 
-    Stream(std::vector<V>& out, int max_vertex_count, std::string_view shader)
-        : out_(out), max_(max_vertex_count), shader_(shader) {}
+    /// out must hold capacity_for(max_vertex_count) vertices.
+    Stream(V* out, int max_vertex_count, std::string_view shader) : out_(out), max_(max_vertex_count), shader_(shader) {}
 
     void Append(const V& v) {
         if (++appended_ > max_) {
@@ -106,15 +112,20 @@ public:
                                      std::to_string(max_) + " vertices");
         }
         if constexpr (T == StreamTopology::Point) {
-            out_.push_back(v);
+            out_[size_++] = v;
         } else if constexpr (T == StreamTopology::Line) {
-            if (strip_count_ >= 1) out_.insert(out_.end(), {last_[1], v});
+            if (strip_count_ >= 1) {
+                out_[size_++] = last_[1];
+                out_[size_++] = v;
+            }
             last_[1] = v;
         } else {
             if (strip_count_ >= 2) {
                 // As the input assembler's strips: odd triangles are (i, i + 2, i + 1).
-                if (strip_count_ % 2 == 0) out_.insert(out_.end(), {last_[0], last_[1], v});
-                else out_.insert(out_.end(), {last_[0], v, last_[1]});
+                const bool odd = strip_count_ % 2 == 1;
+                out_[size_++] = last_[0];
+                out_[size_++] = odd ? v : last_[1];
+                out_[size_++] = odd ? last_[1] : v;
             }
             last_[0] = last_[1];
             last_[1] = v;
@@ -123,12 +134,16 @@ public:
     }
     void RestartStrip() { strip_count_ = 0; }
 
+    /// List vertices written so far.
+    std::size_t size() const { return size_; }
+
 private:
-    std::vector<V>& out_;
+    V* out_;
     int max_;
     std::string_view shader_;
     int appended_ = 0;
     int strip_count_ = 0;
+    std::size_t size_ = 0;
     std::array<V, 2> last_{};  ///< the strip's last two vertices
 };
 

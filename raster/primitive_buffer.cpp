@@ -16,6 +16,23 @@ void PrimitiveBuffer::reset(int attribute_count, const Rect& clip, const Rasteri
     stats_ = {};
 }
 
+void PrimitiveBuffer::append(const PrimitiveBuffer& other) {
+    if (other.attribute_count_ != attribute_count_) {
+        throw std::invalid_argument("appending primitives of " + std::to_string(other.attribute_count_) +
+                                    " attributes to a buffer of " + std::to_string(attribute_count_));
+    }
+    const auto offset = std::uint32_t(planes_.size());
+    for (PrimitiveSetup p : other.primitives_) {
+        p.attributes += offset;
+        primitives_.push_back(p);
+    }
+    planes_.insert(planes_.end(), other.planes_.begin(), other.planes_.end());
+    stats_.triangles += other.stats_.triangles;
+    stats_.lines += other.stats_.lines;
+    stats_.points += other.stats_.points;
+    stats_.culled += other.stats_.culled;
+}
+
 void PrimitiveBuffer::push(PrimitiveSetup s, const ScreenVertex* v, const float* const* attributes, int count,
                            std::uint32_t primitive_id) {
     s.primitive_id = primitive_id;

@@ -32,6 +32,9 @@ public:
     void add_line(const ScreenVertex (&v)[2], const float* const (&attributes)[2], std::uint32_t primitive_id);
     void add_point(const ScreenVertex& v, const float* attributes, std::uint32_t primitive_id);
 
+    /// Appends another buffer's primitives (set up with the same attribute count), after these.
+    void append(const PrimitiveBuffer& other);
+
     int attribute_count() const { return attribute_count_; }
     std::span<const PrimitiveSetup> primitives() const { return primitives_; }
     const float* planes(const PrimitiveSetup& p) const { return planes_.data() + p.attributes; }

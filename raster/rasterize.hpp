@@ -23,15 +23,6 @@ struct QuadFragment {
 
 namespace detail {
 
-inline unsigned rect_lane_mask(const Rect& r, int qx, int qy) {
-    unsigned mask = 0;
-    for (int lane = 0; lane < 4; ++lane) {
-        const int x = qx + (lane & 1), y = qy + (lane >> 1);
-        if (x >= r.left && x < r.right && y >= r.top && y < r.bottom) mask |= 1u << lane;
-    }
-    return mask;
-}
-
 /// A bound on t of a segment's parameter, as the fraction num / den (den > 0).
 struct TBound {
     std::int64_t num, den;
@@ -105,33 +96,81 @@ void emit_single(const PrimitiveSetup& s, int x, int y, Sink& sink) {
     sink(q);
 }
 
+/// Pixels of a block (at most 8 x 8, bit y * 8 + x) whose centres a triangle covers. The loops
+/// are plain so that the compiler vectorises them; compiled for AVX2 and a portable default,
+/// picked at run time.
+[[gnu::target_clones("avx2", "default")]] inline std::uint64_t block_coverage(const PrimitiveSetup& s, int x0,
+                                                                               int y0, int w, int h) {
+    std::uint64_t mask = 0;
+    for (int y = 0; y < h; ++y) {
+        const std::int64_t py = pixel_centre(y0 + y);
+        std::int64_t row[3];
+        for (int i = 0; i < 3; ++i) row[i] = s.a[i] * pixel_centre(x0) + s.b[i] * py + s.c[i];
+        unsigned bits = 0;
+        for (int x = 0; x < 8; ++x) {
+            bool in = x < w;
+            for (int i = 0; i < 3; ++i) in = in && row[i] + s.a[i] * subpixel_one * x > s.threshold[i];
+            bits |= unsigned(in) << x;
+        }
+        mask |= std::uint64_t(bits) << (8 * y);
+    }
+    return mask;
+}
+
+inline constexpr int block_size = 8;
+
 template <class Sink>
 void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
-    const int qx0 = r.left & ~1, qy0 = r.top & ~1;
-    for (int qy = qy0; qy < r.bottom; qy += 2) {
-        for (int qx = qx0; qx < r.right; qx += 2) {
-            std::array<std::array<std::int64_t, 4>, 3> e;
-            unsigned mask = 0;
-            for (int lane = 0; lane < 4; ++lane) {
-                const std::int64_t px = pixel_centre(qx + (lane & 1)), py = pixel_centre(qy + (lane >> 1));
-                bool in = true;
-                for (int i = 0; i < 3; ++i) {
-                    e[i][lane] = s.a[i] * px + s.b[i] * py + s.c[i];
-                    in = in && e[i][lane] > s.threshold[i];
+    // Blocks of 8 x 8 pixels: rejected or accepted whole from the edge functions at their corner
+    // pixels' centres (the functions are linear, so the corners bound the block), evaluated per
+    // pixel only where an edge crosses them.
+    const int bx0 = r.left & ~(block_size - 1), by0 = r.top & ~(block_size - 1);
+    for (int by = by0; by < r.bottom; by += block_size) {
+        for (int bx = bx0; bx < r.right; bx += block_size) {
+            const int x0 = std::max(bx, r.left), y0 = std::max(by, r.top);
+            const int x1 = std::min(bx + block_size, r.right), y1 = std::min(by + block_size, r.bottom);
+            const int w = x1 - x0, h = y1 - y0;
+            bool reject = false, accept = true;
+            for (int i = 0; i < 3 && !reject; ++i) {
+                const std::int64_t e00 = s.a[i] * pixel_centre(x0) + s.b[i] * pixel_centre(y0) + s.c[i];
+                const std::int64_t dx = s.a[i] * subpixel_one * (w - 1), dy = s.b[i] * subpixel_one * (h - 1);
+                const std::int64_t lo = e00 + std::min<std::int64_t>(dx, 0) + std::min<std::int64_t>(dy, 0);
+                const std::int64_t hi = e00 + std::max<std::int64_t>(dx, 0) + std::max<std::int64_t>(dy, 0);
+                reject = hi <= s.threshold[i];
+                accept = accept && lo > s.threshold[i];
+            }
+            if (reject) continue;
+            std::uint64_t mask;
+            if (accept) {
+                const std::uint64_t row = (w == 8) ? 0xFFu : ((1u << w) - 1u);
+                mask = 0;
+                for (int y = 0; y < h; ++y) mask |= row << (8 * y);
+            } else {
+                mask = block_coverage(s, x0, y0, w, h);
+                if (mask == 0) continue;
+            }
+            // Quads: 2 x 2 pixels at even coordinates; the block's pixel (x, y) is bit
+            // (y - y0) * 8 + (x - x0).
+            for (int qy = y0 & ~1; qy < y1; qy += 2) {
+                for (int qx = x0 & ~1; qx < x1; qx += 2) {
+                    unsigned qmask = 0;
+                    for (int lane = 0; lane < 4; ++lane) {
+                        const int x = qx + (lane & 1) - x0, y = qy + (lane >> 1) - y0;
+                        if (x >= 0 && x < w && y >= 0 && y < h && ((mask >> (y * 8 + x)) & 1u)) qmask |= 1u << lane;
+                    }
+                    if (qmask == 0) continue;
+                    QuadFragment q;
+                    q.x = qx;
+                    q.y = qy;
+                    q.mask = qmask;
+                    for (int lane = 0; lane < 4; ++lane) {
+                        const std::int64_t px = pixel_centre(qx + (lane & 1)), py = pixel_centre(qy + (lane >> 1));
+                        q.l1[std::size_t(lane)] = float(s.a[1] * px + s.b[1] * py + s.c[1]) * s.inv_area2;
+                        q.l2[std::size_t(lane)] = float(s.a[2] * px + s.b[2] * py + s.c[2]) * s.inv_area2;
+                    }
+                    sink(q);
                 }
-                mask |= unsigned(in) << lane;
             }
-            mask &= rect_lane_mask(r, qx, qy);
-            if (mask == 0) continue;
-            QuadFragment q;
-            q.x = qx;
-            q.y = qy;
-            q.mask = mask;
-            for (int lane = 0; lane < 4; ++lane) {
-                q.l1[lane] = float(e[1][lane]) * s.inv_area2;
-                q.l2[lane] = float(e[2][lane]) * s.inv_area2;
-            }
-            sink(q);
         }
     }
 }
@@ -160,8 +199,9 @@ void rasterize_line(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
 
 }  // namespace detail
 
-/// Calls sink(const QuadFragment&) for every quad of clip that the primitive covers, in raster
-/// order (rows of quads top to bottom, left to right; lines along their major axis).
+/// Calls sink(const QuadFragment&) for every quad of clip that the primitive covers: triangles
+/// block by block (8 x 8, rows of blocks), each block's quads in rows; lines along their major axis.
+/// A quad straddling two 8 x 8 blocks cannot occur: blocks and quads are aligned.
 template <class Sink>
 void rasterize(const PrimitiveSetup& s, const Rect& clip, Sink&& sink) {
     const Rect r = intersect(s.bounds, clip);

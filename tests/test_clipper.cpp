@@ -38,7 +38,7 @@ std::vector<Attr> draw(const std::vector<Attr>& tri, pipeline::DrawStats* stats 
     state.rasterizer.cull = raster::CullMode::None;
     state.depth.enable = false;
     std::vector<Attr> samples;
-    pipeline::Renderer renderer;
+    pipeline::Renderer renderer({1});  // the recording shader appends to one vector
     const auto s = renderer.draw(CheckShader{&samples}, std::span<const Attr>(tri), state, targets);
     if (stats) *stats = s;
     return samples;

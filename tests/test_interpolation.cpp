@@ -53,7 +53,7 @@ TEST_CASE("attributes are perspective-correct and depth is linear in screen spac
     state.rasterizer.cull = raster::CullMode::None;
     state.depth.enable = false;
     std::vector<Captured> got;
-    pipeline::Renderer renderer;
+    pipeline::Renderer renderer({1});  // the recording shader appends to one vector
     renderer.draw(CaptureShader{&got}, std::span<const Varying>(tri), state, targets);
 
     const Captured* p = nullptr;
@@ -95,7 +95,7 @@ TEST_CASE("the pixel stage sees derivatives across its quad", "[interpolation]")
     state.viewport = pipeline::full_viewport(100, 100);
     state.rasterizer.cull = raster::CullMode::None;
     std::vector<glm::vec2> d;
-    pipeline::Renderer renderer;
+    pipeline::Renderer renderer({1});  // the recording shader appends to one vector
     renderer.draw(DerivativeShader{&d}, std::span<const Varying>(tri), state, targets);
     REQUIRE(d.size() == 1);
     CHECK(d[0].x == Approx(2.0f).epsilon(1e-4));

@@ -1,0 +1,48 @@
+// A small pool of worker threads that lives as long as its renderer: parallel_for hands out
+// indices dynamically, and the caller works too. Work is split into pieces whose results do not
+// depend on which thread ran them, which is what keeps frames bit-identical for any count.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace tessera::raster {
+
+class ThreadPool {
+public:
+    /// threads: how many run a parallel_for, the caller included; 0 means the hardware's
+    /// concurrency. Throws std::invalid_argument for a negative or absurd count.
+    explicit ThreadPool(int threads = 0);
+    ~ThreadPool();
+    ThreadPool(const ThreadPool&) = delete;
+    ThreadPool& operator=(const ThreadPool&) = delete;
+
+    int size() const { return int(workers_.size()) + 1; }
+
+    /// Calls fn(index, worker) for every index in [0, count), worker in [0, size()), and returns
+    /// when all are done. The first exception thrown by fn is rethrown here.
+    void parallel_for(std::size_t count, const std::function<void(std::size_t, int)>& fn);
+
+private:
+    void run_worker(int worker);
+    void drain(const std::function<void(std::size_t, int)>& job, std::size_t count, int worker);
+
+    std::vector<std::thread> workers_;
+    std::mutex mutex_;
+    std::condition_variable wake_, done_;
+    const std::function<void(std::size_t, int)>* job_ = nullptr;
+    std::size_t count_ = 0;
+    std::atomic<std::size_t> next_{0};
+    std::size_t finished_ = 0;  ///< workers done with the current generation
+    std::uint64_t generation_ = 0;
+    bool stopping_ = false;
+    std::exception_ptr error_;
+};
+
+}  // namespace tessera::raster
