@@ -1,0 +1,47 @@
+// The seed's DepthBlurShader: "a simpler version of the depth shader that does not need to
+// offset vertices by a height map or tessellate as it is not used for finding the depth of the
+// height map, only the other objects in the scene." Depth of the sphere and the cube in the
+// shadow pass and the depth pass.
+//
+// Stages: vertex, pixel.
+#pragma once
+
+#include <glm/vec4.hpp>
+
+#include "shaders_cpp/shader_common.hpp"
+
+namespace tessera::shaders {
+
+struct DepthBlurShader {
+    static constexpr const char* name = "DepthBlurShader";
+
+    struct PixelIn {
+        glm::vec4 position;        ///< SV_Position
+        glm::vec4 depth_position;
+    };
+
+    MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
+
+    // Vertex shader.
+    template <MeshVertexLike V>
+    PixelIn vertex(const V& in) const {
+        // "Sets the output position to the input position multiplied by the world, view and
+        // projection matrices."
+        const glm::vec4 position = to_clip(matrices, in.position);
+        // "Sets the depth position to the output position."
+        return {position, position};
+    }
+
+    // Pixel shader.
+    glm::vec4 pixel(const PixelIn& in) const {
+        // "Finds the depth value as the depth position's z component divided by the w component."
+        const float depth = in.depth_position.z / in.depth_position.w;
+        // "Returns the depth value as a colour."
+        return glm::vec4(depth, depth, depth, 1.0f);
+    }
+
+    /// Throws std::invalid_argument for a non-finite matrix.
+    void validate() const { detail::require_finite(name, matrices); }
+};
+
+}  // namespace tessera::shaders

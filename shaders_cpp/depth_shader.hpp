@@ -1,0 +1,50 @@
+// The seed's DepthShader: the depth pass of the heightmapped plane. "Using just a simple depth
+// shader only found the depth values at the vertices and so a new shader was required which
+// would go through a similar process to create a height mapped plane to find the correct depth
+// values. The depth values are displayed as a greyscale colour value."
+//
+// Stages: vertex, hull + patch constants, domain (all shared with the TessellationQuadShader
+// through TerrainTessellation), pixel. Used for the terrain in the shadow pass (with light 0's
+// matrices; the tessellation factors still from the viewer's camera) and in the depth pass.
+#pragma once
+
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
+
+#include "shaders_cpp/terrain_tessellation.hpp"
+
+namespace tessera::shaders {
+
+struct DepthShader : TerrainTessellation {
+    static constexpr const char* name = "DepthShader";
+
+    struct PixelIn {
+        glm::vec4 position;        ///< SV_Position
+        glm::vec4 depth_position;  ///< the clip-space position again, interpolated for z / w
+    };
+
+    // Vertex shader: "Alters nothing" (TerrainTessellation::vertex).
+    // Hull shader: "Same as TessellationQuadShader" (TerrainTessellation::hull, patch_constants).
+
+    // Domain shader: "Same as TessellationQuadShader": the same surface point; this pass needs
+    // only its clip-space position.
+    PixelIn domain(const TessellationFactors&, const glm::vec2& uv, const OutputPatch& patch) const {
+        const glm::vec4 clip = surface_point(uv, patch).clip;
+        return {clip, clip};
+    }
+
+    // Pixel shader.
+    glm::vec4 pixel(const PixelIn& in) const {
+        // "Finds the depth value by dividing the z component of the pixel's position by the w
+        // coordinate of the pixel's position."
+        const float depth = in.depth_position.z / in.depth_position.w;
+        // "Set's the colour of the pixel to the depth position in the x, y and z components and
+        // one in the w component."
+        return glm::vec4(depth, depth, depth, 1.0f);
+    }
+
+    /// Throws std::invalid_argument naming the bad value (TerrainTessellation::validate).
+    void validate() const { TerrainTessellation::validate(name); }
+};
+
+}  // namespace tessera::shaders

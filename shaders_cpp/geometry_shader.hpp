@@ -1,0 +1,122 @@
+// The seed's GeometryShader: the snow. "It renders the point mesh containing ten thousand
+// points, each rendering a billboarded quad with a texture of a snowflake."
+//
+// Stages: vertex, geometry (point -> camera-facing 0.2 x 0.2 quad), pixel (snowflake texture,
+// alpha below 0.5 clipped). GeometryDepthShader is the same with a pixel stage that writes
+// z / w, for the depth pass (SCENE.md: the snow enters the depth pass as its billboards).
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "pipeline/hlsl.hpp"
+#include "pipeline/pipeline.hpp"
+#include "pipeline/stages.hpp"
+#include "pipeline/texture.hpp"
+#include "shaders_cpp/shader_common.hpp"
+
+namespace tessera::shaders {
+
+/// A billboard's corners in world space, in strip order top-left, top-right, bottom-left,
+/// bottom-right as seen from the camera, with their texture coordinates (0, 0) .. (1, 1).
+struct Billboard {
+    std::array<glm::vec3, 4> corners;
+    static constexpr std::array<glm::vec2, 4> tex{glm::vec2(0.0f, 0.0f), glm::vec2(1.0f, 0.0f), glm::vec2(0.0f, 1.0f),
+                                                  glm::vec2(1.0f, 1.0f)};
+};
+
+/// The seed's billboard of `point` facing `camera`. Returns nullopt when the camera is at the
+/// point. Where the camera is straight above or below the point (forward parallel to up), the
+/// right vector is taken from forward x (0, 0, 1) instead of leaving it NaN.
+inline std::optional<Billboard> billboard(const glm::vec3& point, const glm::vec3& camera) {
+    using namespace pipeline::hlsl;
+    // "Finds the forward vector relative to where the quad should point by taking the camera's
+    // position away from the position of the point and normalizing the result."
+    const glm::vec3 towards = point - camera;
+    const float f2 = dot(towards, towards);
+    if (!(f2 > 0.0f)) return std::nullopt;
+    const glm::vec3 forward = towards * rsqrt(f2);
+    // "Finds the right vector ... by taking the cross product of the forward vector and the
+    // global up vector (0,1,0) and normalizing the result. Divides the right vector by ten to
+    // make a small quad."
+    glm::vec3 right = cross(forward, glm::vec3(0.0f, 1.0f, 0.0f));
+    if (!(dot(right, right) > 1e-12f)) right = cross(forward, glm::vec3(0.0f, 0.0f, 1.0f));
+    right = normalize(right) / 10.0f;
+    // "Finds the up vector ... by taking the cross product of the forward vector and the right
+    // vector and normalizing the result. Divides the up vector by ten to make a small quad."
+    const glm::vec3 up = normalize(cross(forward, right)) / 10.0f;
+    // "Defines the four corners of the quad by taking the point position and either adding or
+    // subtracting the up and right vector." In a left-handed world `right` points to the
+    // viewer's left and `up` down, so p + right - up is the top-left corner.
+    return Billboard{{point + right - up, point - right - up, point + right + up, point - right + up}};
+}
+
+struct GeometryShader {
+    static constexpr const char* name = "GeometryShader";
+    static constexpr int max_vertex_count = 4;
+
+    struct PixelIn {
+        glm::vec4 position;        ///< SV_Position
+        glm::vec2 tex;
+        glm::vec4 depth_position;  ///< for GeometryDepthShader's z / w
+    };
+
+    MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
+    CameraBuffer camera;    ///< "Camera position"
+    pipeline::TextureView texture;  ///< the snowflake
+    pipeline::SamplerState sampler = trilinear_sampler(pipeline::TextureAddressMode::Clamp);
+
+    // Vertex shader: "Alters nothing but is a necessary part of the shader pipeline."
+    template <MeshVertexLike V>
+    VertexIn vertex(const V& in) const {
+        return {in.position, in.tex, in.normal};
+    }
+
+    // Geometry shader: "Receives the camera's position through a vector", builds the billboard
+    // (see billboard()), then "multiplies these position values by the world, view and
+    // projection matrices and streams the output".
+    void geometry(const std::array<VertexIn, 1>& point, pipeline::TriangleStream<PixelIn>& out) const {
+        const std::optional<Billboard> quad = billboard(point[0].position, camera.camera_position);
+        if (!quad) return;
+        for (int i = 0; i < 4; ++i) {
+            const glm::vec4 position = to_clip(matrices, quad->corners[std::size_t(i)]);
+            out.Append({position, Billboard::tex[std::size_t(i)], position});
+        }
+        out.RestartStrip();
+    }
+
+    // Pixel shader.
+    std::optional<glm::vec4> pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
+        // "Samples the texture and sets the output colour to the colour from the texture."
+        const glm::vec4 colour = texture.Sample(sampler, in.tex, quad.ddx(&PixelIn::tex), quad.ddy(&PixelIn::tex));
+        // "Clips the texture colour if the alpha value is below 0.5."
+        if (pipeline::clip_discards(colour.w - 0.5f)) return std::nullopt;
+        return colour;
+    }
+
+    /// Throws std::invalid_argument naming the bad value: non-finite matrices or camera, an
+    /// invalid sampler.
+    void validate() const {
+        detail::require_finite(name, matrices);
+        detail::require_finite(name, "the camera position", camera.camera_position);
+        detail::require_sampler(name, "the snowflake sampler", sampler);
+    }
+};
+
+/// The snow in the depth pass: GeometryShader's vertex and geometry stages and alpha clip,
+/// writing z / w as grey like the DepthShader.
+struct GeometryDepthShader : GeometryShader {
+    static constexpr const char* name = "GeometryDepthShader";
+
+    std::optional<glm::vec4> pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
+        if (!GeometryShader::pixel(in, quad)) return std::nullopt;
+        const float depth = in.depth_position.z / in.depth_position.w;
+        return glm::vec4(depth, depth, depth, 1.0f);
+    }
+};
+
+}  // namespace tessera::shaders

@@ -1,0 +1,147 @@
+// What the seed's shaders have in common: the vertex input of every mesh (position, texture
+// coordinate, normal), the world/view/projection constant buffer most of them take, the
+// samplers SCENE.md asks for, and the checks their validate() methods share.
+#pragma once
+
+#include <cmath>
+#include <concepts>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <type_traits>
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "pipeline/hlsl.hpp"
+#include "pipeline/sampler.hpp"
+#include "pipeline/texture.hpp"
+
+namespace tessera::shaders {
+
+/// The seed's VertexInputType: the layout of scene::MeshVertex (position, tex, normal).
+struct VertexIn {
+    glm::vec3 position;
+    glm::vec2 tex;
+    glm::vec3 normal;
+};
+static_assert(std::is_trivially_copyable_v<VertexIn> && sizeof(VertexIn) == 8 * sizeof(float));
+
+/// Any vertex with the members of VertexIn (scene::MeshVertex, VertexIn): the vertex stages
+/// take these, so that a mesh's own vertex type can be drawn without a copy.
+template <class V>
+concept MeshVertexLike = std::is_trivially_copyable_v<V> && requires(const V& v) {
+    { v.position } -> std::convertible_to<glm::vec3>;
+    { v.tex } -> std::convertible_to<glm::vec2>;
+    { v.normal } -> std::convertible_to<glm::vec3>;
+};
+
+/// The seed's MatrixBuffer: "World, view and projection matrices". GLM column-vector matrices:
+/// a point goes to clip space as projection * view * world * p (see pipeline/hlsl.hpp).
+struct MatrixBuffer {
+    glm::mat4 world{1.0f};
+    glm::mat4 view{1.0f};
+    glm::mat4 projection{1.0f};
+};
+
+/// The seed's CameraBuffer: "Camera position", in world space.
+struct CameraBuffer {
+    glm::vec3 camera_position{0.0f};
+};
+
+/// projection * view * world * (p, 1).
+inline glm::vec4 to_clip(const MatrixBuffer& m, const glm::vec3& p) {
+    return m.projection * (m.view * (m.world * glm::vec4(p, 1.0f)));
+}
+
+/// v normalised; the zero vector stays zero (instead of NaN).
+inline glm::vec3 unit_or_zero(const glm::vec3& v) {
+    const float v2 = pipeline::dot(v, v);
+    return v2 > 0.0f ? v * pipeline::rsqrt(v2) : glm::vec3(0.0f);
+}
+
+/// "Multiplies the normal by the world matrix" and normalises it (world matrices here rotate,
+/// translate and scale uniformly, so no inverse transpose is needed).
+inline glm::vec3 world_normal(const MatrixBuffer& m, const glm::vec3& normal) {
+    return unit_or_zero(glm::mat3(m.world) * normal);
+}
+
+// Samplers of SCENE.md.
+
+/// Colour, normal and snowflake textures: trilinear (MIN_MAG_MIP_LINEAR), wrap or clamp.
+inline pipeline::SamplerState trilinear_sampler(pipeline::TextureAddressMode address) {
+    pipeline::SamplerState s;
+    s.filter = pipeline::Filter::Trilinear;
+    s.address_u = s.address_v = address;
+    return s;
+}
+/// The heightmap: bilinear with clamp addressing (sampled at mip level 0).
+inline pipeline::SamplerState bilinear_clamp_sampler() {
+    pipeline::SamplerState s;
+    s.filter = pipeline::Filter::Linear;
+    s.address_u = s.address_v = pipeline::TextureAddressMode::Clamp;
+    return s;
+}
+/// Render textures: point sampling, clamp addressing (taps beyond the frame's edge give the
+/// edge texel).
+inline pipeline::SamplerState point_clamp_sampler() {
+    pipeline::SamplerState s;
+    s.filter = pipeline::Filter::Point;
+    s.address_u = s.address_v = pipeline::TextureAddressMode::Clamp;
+    return s;
+}
+
+namespace detail {
+
+inline std::string describe(float v) { return std::to_string(v); }
+inline std::string describe(const glm::vec3& v) {
+    return "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")";
+}
+inline bool finite(float v) { return std::isfinite(v); }
+inline bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+inline bool finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r)
+            if (!std::isfinite(m[c][r])) return false;
+    return true;
+}
+
+/// Throws std::invalid_argument "<shader>: <what> is <value>, <requirement>" unless ok.
+template <class T>
+void require(bool ok, std::string_view shader, std::string_view what, const T& value, std::string_view requirement) {
+    if (!ok) {
+        throw std::invalid_argument(std::string(shader) + ": " + std::string(what) + " is " + describe(value) + ", " +
+                                    std::string(requirement));
+    }
+}
+
+template <class T>
+void require_finite(std::string_view shader, std::string_view what, const T& value) {
+    require(finite(value), shader, what, value, "must be finite");
+}
+
+inline void require_finite(std::string_view shader, std::string_view what, const glm::mat4& m) {
+    if (!finite(m)) throw std::invalid_argument(std::string(shader) + ": " + std::string(what) + " has a non-finite entry");
+}
+
+inline void require_finite(std::string_view shader, const MatrixBuffer& m) {
+    require_finite(shader, "the world matrix", m.world);
+    require_finite(shader, "the view matrix", m.view);
+    require_finite(shader, "the projection matrix", m.projection);
+}
+
+/// pipeline::validate with the shader and sampler named in the message.
+inline void require_sampler(std::string_view shader, std::string_view what, const pipeline::SamplerState& s) {
+    try {
+        pipeline::validate(s);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string(shader) + ": " + std::string(what) + ": " + e.what());
+    }
+}
+
+}  // namespace detail
+
+}  // namespace tessera::shaders

@@ -1,0 +1,123 @@
+// The seed's ShadowShader: "creates a shadow map and then checks what can and cannot be seen
+// from the light that will be generating the shadows. Anything that is not seen but is still
+// inside the shadow volume will be rendered in darkness." The cube, receiving light 0's shadows.
+//
+// Stages: vertex, pixel. The shadow-map test is ShadowMap (shadow_map.hpp), shared with the
+// terrain. What the seed could not make work, working here: the shadow map is light 0's depth
+// rendered by the DepthShader / DepthBlurShader with light 0's matrices; a point behind an
+// occluder gets the ambient colour only; a depth bias of 0.005 keeps a lit surface from
+// shadowing itself; a 2 x 2 percentage-closer filter is an option (shadow_pcf_sampler()).
+#pragma once
+
+#include <string_view>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "pipeline/hlsl.hpp"
+#include "pipeline/pipeline.hpp"
+#include "pipeline/texture.hpp"
+#include "shaders_cpp/shader_common.hpp"
+#include "shaders_cpp/shadow_map.hpp"
+
+namespace tessera::shaders {
+
+struct ShadowShader {
+    static constexpr const char* name = "ShadowShader";
+
+    /// The vertex shader's "Light position".
+    struct LightPositionBuffer {
+        glm::vec3 light_position{0.0f};
+    };
+    /// The pixel shader's "Light ambient colour, Light diffuse colour", and the light's
+    /// direction: light 0 is directional, so the light vector is -light_direction; a direction
+    /// of (0, 0, 0) uses the seed's per-vertex "light position minus vertex position" instead.
+    struct LightBuffer {
+        glm::vec3 ambient_colour{0.0f};
+        glm::vec3 diffuse_colour{1.0f};
+        glm::vec3 light_direction{0.0f, -1.0f, 0.0f};
+    };
+
+    struct PixelIn {
+        glm::vec4 position;             ///< SV_Position
+        glm::vec2 tex;
+        glm::vec3 normal;               ///< world space
+        glm::vec4 light_view_position;  ///< light 0's clip space
+        glm::vec3 light_pos;            ///< light position - world position
+    };
+
+    MatrixBuffer matrices;             ///< "World, view and projection matrices"
+    LightMatrixBuffer light_matrices;  ///< "Light view and projection matrices"
+    LightPositionBuffer light_position;
+    LightBuffer light;
+    ShadowMap shadow;
+    pipeline::TextureView texture;  ///< SCENE.md: plain white (bind a white texture)
+    pipeline::SamplerState sampler = trilinear_sampler(pipeline::TextureAddressMode::Wrap);
+
+    // Vertex shader.
+    template <MeshVertexLike V>
+    PixelIn vertex(const V& in) const {
+        PixelIn out;
+        const glm::vec4 world = matrices.world * glm::vec4(in.position, 1.0f);
+        // "Sets the output position to the input position multiplied by the world, view and
+        // projection matrices."
+        out.position = matrices.projection * (matrices.view * world);
+        // "Sets the light view position to the input position multiplied by the world, (light)
+        // view and projection matrices."
+        out.light_view_position = to_light_clip(light_matrices, world);
+        out.tex = in.tex;
+        // "Multiplies the normal by the world matrix" (normalised).
+        out.normal = world_normal(matrices, in.normal);
+        // "Sets the position of the vertex in world space ... Sets the light's position to the
+        // passed in light position minus the vertex position in world space."
+        out.light_pos = light_position.light_position - glm::vec3(world);
+        return out;
+    }
+
+    // Pixel shader.
+    glm::vec4 pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
+        using namespace pipeline::hlsl;
+        // "Sets up the bias of the shadow map" (shadow.bias). "Sets the colour to the ambient
+        // colour of the light."
+        glm::vec3 colour = light.ambient_colour;
+        // "Find the projected coordinates ... Samples the depth value ... Take the bias away
+        // ... If the depth value of the light is within the depth value sampled from the
+        // texture (and so the geometry is in light)", and "if the geometry is outside the
+        // shadow's range, it assumes it is in light": ShadowMap::lit.
+        const float lit = shadow.lit(in.light_view_position);
+        if (lit > 0.0f) {
+            // "Find the light intensity."
+            const glm::vec3 to_light =
+                light.light_direction == glm::vec3(0.0f) ? unit_or_zero(in.light_pos) : -light.light_direction;
+            const float intensity = saturate(dot(unit_or_zero(in.normal), to_light));
+            // "Check if it is greater than zero. Add the light's colour multiplied by the light
+            // intensity to the output colour."
+            if (intensity > 0.0f) colour += light.diffuse_colour * (intensity * lit);
+            // "Saturates the output colour."
+            colour = saturate(colour);
+        }
+        // "Samples the texture colour from the texture and multiplies it by the output colour."
+        const glm::vec4 texture_colour =
+            texture.Sample(sampler, in.tex, quad.ddx(&PixelIn::tex), quad.ddy(&PixelIn::tex));
+        return glm::vec4(colour * glm::vec3(texture_colour), texture_colour.w);
+    }
+
+    /// Throws std::invalid_argument naming the bad value: non-finite matrices or light values,
+    /// an invalid sampler, a bad shadow map (ShadowMap::validate).
+    void validate() const {
+        detail::require_finite(name, matrices);
+        detail::require_finite(name, "the light view matrix", light_matrices.light_view);
+        detail::require_finite(name, "the light projection matrix", light_matrices.light_projection);
+        detail::require_finite(name, "the light position", light_position.light_position);
+        detail::require_finite(name, "the ambient colour", light.ambient_colour);
+        detail::require_finite(name, "the diffuse colour", light.diffuse_colour);
+        detail::require_finite(name, "the light direction", light.light_direction);
+        detail::require_sampler(name, "the sampler", sampler);
+        shadow.validate(name);
+    }
+
+};
+
+}  // namespace tessera::shaders

@@ -1,0 +1,193 @@
+// The heightmapped patch grid's vertex, hull and domain logic, shared by the seed's
+// TessellationQuadShader and DepthShader ("Hull shader: same as TessellationQuadShader",
+// "Domain shader: same as TessellationQuadShader"): one place for both.
+//
+// Patches are SCENE.md's: four control points c0 (x0, z0), c1 (x1, z0), c2 (x1, z1), c3 (x0, z1);
+// a domain location (u, v) is lerp(lerp(c0, c1, u), lerp(c3, c2, u), v); outer factors in
+// D3D11's order [0] u = 0 (c0-c3), [1] v = 0 (c0-c1), [2] u = 1 (c1-c2), [3] v = 1 (c3-c2);
+// integer partitioning; output topology triangle_ccw, which with this control-point order makes
+// the triangles clockwise on screen seen from above, i.e. facing up.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <string_view>
+#include <utility>
+
+#include <glm/common.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "pipeline/hlsl.hpp"
+#include "pipeline/stages.hpp"
+#include "pipeline/tessellator.hpp"
+#include "pipeline/texture.hpp"
+#include "shaders_cpp/shader_common.hpp"
+
+namespace tessera::shaders {
+
+/// The heightmap as the hull and domain stages read it: bilinear, clamp, mip level 0, the
+/// filtered value kept in float; height = value * scale (SCENE.md: 8.0).
+struct HeightMap {
+    pipeline::TextureView texture;  ///< nothing bound reads as 0: a flat plane
+    pipeline::SamplerState sampler = bilinear_clamp_sampler();
+    float scale = 8.0f;
+
+    float height(glm::vec2 uv) const { return texture.SampleLevel(sampler, uv, 0.0f).x * scale; }
+};
+
+/// The hull shader's "Passed in: Camera position", with SCENE.md's distance rule: an edge or
+/// the centre closer than `distance` to the camera gets `near_factor`, otherwise `far_factor`.
+/// The camera is the viewer's, also in the shadow pass.
+struct TessellationBuffer {
+    glm::vec3 camera_position{0.0f};
+    float distance = 10.0f;
+    float near_factor = 16.0f;
+    float far_factor = 2.0f;
+};
+
+/// SV_TessFactor and SV_InsideTessFactor of a quad patch.
+struct TessellationFactors {
+    float edges[4];
+    float inside[2];
+};
+
+/// A point of the displaced surface, before a shader picks what its next stage needs.
+struct TerrainPoint {
+    glm::vec4 clip;      ///< projection * view * world * position
+    glm::vec3 world;     ///< world-space position (the seed's Position3D)
+    glm::vec2 tex;
+    glm::vec3 normal;    ///< interpolated control-point normal, in world space, normalised (0 if zero)
+};
+
+/// The vertex, hull and patch-constant stages of the terrain, and the domain stage's
+/// surface point. TessellationQuadShader and DepthShader derive from it and add their own
+/// domain outputs and later stages.
+struct TerrainTessellation {
+    static constexpr int input_control_points = 4;
+    static constexpr int output_control_points = 4;
+    static constexpr pipeline::Domain tessellation_domain = pipeline::Domain::Quad;
+    static constexpr pipeline::Partitioning partitioning = pipeline::Partitioning::Integer;
+    static constexpr pipeline::OutputTopology output_topology = pipeline::OutputTopology::TriangleCCW;
+
+    using ControlPoint = VertexIn;
+    using InputPatch = pipeline::InputPatch<ControlPoint, 4>;
+    using OutputPatch = pipeline::OutputPatch<ControlPoint, 4>;
+
+    MatrixBuffer matrices;          ///< the pass's: the domain's transform and the hull's frustum
+    TessellationBuffer tessellation;
+    HeightMap heightmap;
+
+    // Vertex shader: "Alters nothing but is a necessary part of the shader pipeline."
+    template <MeshVertexLike V>
+    ControlPoint vertex(const V& in) const {
+        return {in.position, in.tex, in.normal};
+    }
+
+    // Hull shader, per control point: passes the patch through.
+    ControlPoint hull(const InputPatch& patch, int id) const { return patch[std::size_t(id)]; }
+
+    // Hull shader, patch constants.
+    TessellationFactors patch_constants(const InputPatch& patch) const {
+        // (Ours, not the seed's) a patch whose raised box lies wholly outside the pass's
+        // frustum gets outer factor 0: the tessellator culls it.
+        if (outside_frustum(patch)) return {{0.0f, 0.0f, 0.0f, 0.0f}, {0.0f, 0.0f}};
+
+        // "Finds the position of the edges by averaging the position of the two adjacent
+        // vertices and the position of the centre by averaging the position of two opposite
+        // corners", each with its texture coordinate averaged likewise.
+        const auto mid = [&](int a, int b) {
+            const ControlPoint& p = patch[std::size_t(a)];
+            const ControlPoint& q = patch[std::size_t(b)];
+            return std::pair{(p.position + q.position) * 0.5f, (p.tex + q.tex) * 0.5f};
+        };
+        // D3D11's edge order: [0] u = 0 (c0-c3), [1] v = 0 (c0-c1), [2] u = 1 (c1-c2), [3] v = 1 (c3-c2).
+        const auto [e0, t0] = mid(0, 3);
+        const auto [e1, t1] = mid(0, 1);
+        const auto [e2, t2] = mid(1, 2);
+        const auto [e3, t3] = mid(3, 2);
+        const auto [centre, tc] = mid(0, 2);
+        TessellationFactors f;
+        f.edges[0] = factor_at(e0, t0);
+        f.edges[1] = factor_at(e1, t1);
+        f.edges[2] = factor_at(e2, t2);
+        f.edges[3] = factor_at(e3, t3);
+        f.inside[0] = f.inside[1] = factor_at(centre, tc);
+        return f;
+    }
+
+    /// The hull's rule for one point: "Samples the heightmap and offsets the edges and centre
+    /// by its colour", then "checks the distance ... to the camera and if it is less than ten,
+    /// increases the tessellation factor". The point is taken to world space first.
+    float factor_at(glm::vec3 position, glm::vec2 uv) const {
+        position.y += heightmap.height(uv);
+        const glm::vec3 world = glm::vec3(matrices.world * glm::vec4(position, 1.0f));
+        return pipeline::distance(world, tessellation.camera_position) < tessellation.distance
+                   ? tessellation.near_factor
+                   : tessellation.far_factor;
+    }
+
+    /// True when the patch's box (x, z from its corners, y from the lowest corner to the
+    /// highest corner plus the height scale) has all 8 corners outside one plane of the pass's
+    /// clip volume (-w <= x <= w, -w <= y <= w, 0 <= z <= w).
+    bool outside_frustum(const InputPatch& patch) const {
+        glm::vec3 lo = patch[0].position, hi = patch[0].position;
+        for (int i = 1; i < 4; ++i) {
+            lo = glm::min(lo, patch[std::size_t(i)].position);
+            hi = glm::max(hi, patch[std::size_t(i)].position);
+        }
+        hi.y += heightmap.scale > 0.0f ? heightmap.scale : 0.0f;
+        lo.y += heightmap.scale < 0.0f ? heightmap.scale : 0.0f;
+        const glm::mat4 to_clip = matrices.projection * matrices.view * matrices.world;
+        unsigned outside_all = 0x3F;  // bit per plane: every corner so far is outside it
+        for (int i = 0; i < 8; ++i) {
+            const glm::vec4 c = to_clip * glm::vec4((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z, 1.0f);
+            const unsigned outside = (c.x < -c.w ? 1u : 0u) | (c.x > c.w ? 2u : 0u) | (c.y < -c.w ? 4u : 0u) |
+                                     (c.y > c.w ? 8u : 0u) | (c.z < 0.0f ? 16u : 0u) | (c.z > c.w ? 32u : 0u);
+            outside_all &= outside;
+        }
+        return outside_all != 0;
+    }
+
+    // Domain shader, the part both shaders share.
+    TerrainPoint surface_point(const glm::vec2& uv, const OutputPatch& patch) const {
+        using pipeline::lerp;
+        // "Interpolates between the four vertices and finding the correct vertex, normal and
+        // texture given the correct coordinate."
+        const auto bilerp = [&](auto member) {
+            return lerp(lerp(patch[0].*member, patch[1].*member, uv.x), lerp(patch[3].*member, patch[2].*member, uv.x),
+                        uv.y);
+        };
+        glm::vec3 position = bilerp(&ControlPoint::position);
+        const glm::vec2 tex = bilerp(&ControlPoint::tex);
+        const glm::vec3 normal = bilerp(&ControlPoint::normal);
+        // "Samples the heightmap and offsets the position of the plane by the colour value of
+        // the heightmap multiplied by a modifier."
+        position.y += heightmap.height(tex);
+        // "Sets the position of the vertex (for light direction calculation) to the vertex
+        // position found earlier (stored as Position3D)": in world space, so that lighting in
+        // the pixel shader sees the true surface point.
+        const glm::vec4 world = matrices.world * glm::vec4(position, 1.0f);
+        return {matrices.projection * (matrices.view * world), glm::vec3(world), tex, world_normal(matrices, normal)};
+    }
+
+    /// Throws std::invalid_argument naming the shader and the bad value: non-finite matrices,
+    /// camera or height scale; a distance that is negative or NaN; factors outside [1, 64]
+    /// (integer partitioning's range); an invalid heightmap sampler.
+    void validate(std::string_view shader) const {
+        detail::require_finite(shader, matrices);
+        detail::require_finite(shader, "the camera position", tessellation.camera_position);
+        detail::require(tessellation.distance >= 0.0f, shader, "the tessellation distance", tessellation.distance,
+                        "must be >= 0");
+        for (const float f : {tessellation.near_factor, tessellation.far_factor}) {
+            detail::require(f >= 1.0f && f <= 64.0f, shader, "a tessellation factor", f, "must be in [1, 64]");
+        }
+        detail::require_finite(shader, "the height scale", heightmap.scale);
+        detail::require_sampler(shader, "the heightmap sampler", heightmap.sampler);
+    }
+};
+
+}  // namespace tessera::shaders

@@ -1,0 +1,223 @@
+// The seed's TessellationQuadShader: the heightmapped, distance-tessellated, normal-mapped
+// terrain. "The heightmap is sampled and the position of every vertex on the plane is offset by
+// the colour value of the heightmap multiplied by a modifier. The four edges and the centre of
+// every quad making up the plane are tessellated more when the player is close to them and
+// less when the player is farther away. The heightmap is textured and lit using a normal map."
+//
+// Stages: vertex, hull + patch constants, domain (shared with the DepthShader, in
+// terrain_tessellation.hpp), geometry (face normal and tangent frame), pixel (normal-mapped
+// lighting from one light, directional or point, with light 0's shadow map).
+//
+// What the seed's author could not make work, and how it works here:
+// - The point light: the pixel stage receives the true world-space position (Position3D) from
+//   the domain stage through the geometry stage, interpolated perspective-correctly.
+// - The normal map: the tangent frame follows the texture coordinates (tangent along +u,
+//   binormal along +v), so that a normal-map texel means the same direction on every slope.
+//   The seed's frame, binormal = normal x up, turns with the slope's direction and flips the
+//   map on slopes facing -x; it is kept as TangentRule::SeedUpCross for comparisons.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "pipeline/hlsl.hpp"
+#include "pipeline/pipeline.hpp"
+#include "pipeline/stages.hpp"
+#include "pipeline/texture.hpp"
+#include "shaders_cpp/shader_common.hpp"
+#include "shaders_cpp/shadow_map.hpp"
+#include "shaders_cpp/terrain_tessellation.hpp"
+
+namespace tessera::shaders {
+
+/// How the geometry stage builds the tangent and binormal from the face normal.
+enum class TangentRule : std::uint8_t {
+    /// Tangent along the texture's +u on the face, binormal along +v: the frame the normal map
+    /// is encoded in (x with +u = +x world, z with +v = +z world). The default.
+    TextureAligned,
+    /// The seed's: binormal = normalize(normal x (0, 1, 0)), tangent = normal x binormal.
+    SeedUpCross,
+};
+
+/// An orthonormal frame on a face.
+struct TangentFrame {
+    glm::vec3 normal;
+    glm::vec3 tangent;
+    glm::vec3 binormal;
+};
+
+/// The geometry stage's frame for the triangle p0 p1 p2 with texture coordinates t0 t1 t2.
+/// The normal is cross(p1 - p0, p2 - p1) normalised (for a zero-area triangle, `fallback`
+/// normalised, and (0, 1, 0) if that is zero too). Then binormal = normalize(d x normal) and
+/// tangent = normal x binormal, with d the face's direction of +u (TextureAligned) or the up
+/// vector (SeedUpCross). Where d is parallel to the normal or undefined (texture coordinates of
+/// zero area), d falls back to up, and where the normal is parallel to up as well, the binormal
+/// is +z: never NaN for finite input.
+inline TangentFrame tangent_frame(const std::array<glm::vec3, 3>& p, const std::array<glm::vec2, 3>& t,
+                                  glm::vec3 fallback, TangentRule rule = TangentRule::TextureAligned) {
+    using namespace pipeline::hlsl;
+    constexpr float tiny = 1e-30f;
+    const glm::vec3 up(0.0f, 1.0f, 0.0f);
+    // "Finds the vector representing the line between the first and second vertex of the
+    // triangle, and the second and third vertex of the triangle."
+    const glm::vec3 e1 = p[1] - p[0];
+    const glm::vec3 e2 = p[2] - p[1];
+    // "Finds the normal of the triangle by finding the cross product of these two vectors."
+    glm::vec3 normal = cross(e1, e2);
+    float n2 = dot(normal, normal);
+    if (!(n2 > tiny)) {
+        normal = fallback;
+        n2 = dot(normal, normal);
+        if (!(n2 > tiny)) {
+            normal = up;
+            n2 = 1.0f;
+        }
+    }
+    normal *= rsqrt(n2);
+
+    glm::vec3 binormal(0.0f);
+    if (rule == TangentRule::TextureAligned) {
+        // dP/du of the face: solve e = du * dP/du + dv * dP/dv for the edges from p0.
+        const glm::vec3 q1 = p[1] - p[0], q2 = p[2] - p[0];
+        const glm::vec2 d1 = t[1] - t[0], d2 = t[2] - t[0];
+        const float det = d1.x * d2.y - d2.x * d1.y;
+        const glm::vec3 along_u = (q1 * d2.y - q2 * d1.y) * (det > 0.0f ? 1.0f : (det < 0.0f ? -1.0f : 0.0f));
+        binormal = cross(along_u, normal);
+    }
+    // "Finds the binormal by taking the cross product of the normal and of the up vector (0,1,0)."
+    if (!(dot(binormal, binormal) > tiny)) binormal = cross(normal, up);
+    const float b2 = dot(binormal, binormal);
+    binormal = b2 > tiny ? binormal * rsqrt(b2) : glm::vec3(0.0f, 0.0f, 1.0f);
+    // "Finds the tangent by taking the cross product of the normal and of the binormal."
+    // Both are unit and orthogonal, so the tangent is unit too.
+    const glm::vec3 tangent = cross(normal, binormal);
+    return {normal, tangent, binormal};
+}
+
+struct TessellationQuadShader : TerrainTessellation {
+    static constexpr const char* name = "TessellationQuadShader";
+    static constexpr int max_vertex_count = 3;
+
+    /// The pixel shader's "Passed in": light ambient colour, diffuse colour, position,
+    /// direction. A direction of (0, 0, 0) makes it a point light at `light_position`.
+    struct LightBuffer {
+        glm::vec3 ambient_colour{0.0f};
+        glm::vec3 diffuse_colour{1.0f};
+        glm::vec3 light_position{0.0f};
+        glm::vec3 light_direction{0.0f, -1.0f, 0.0f};  ///< the way the light travels
+    };
+
+    struct DomainOut {
+        glm::vec4 position;             ///< SV_Position (clip space)
+        glm::vec2 tex;
+        glm::vec3 normal;
+        glm::vec3 position3D;           ///< world space
+        glm::vec4 light_view_position;  ///< light 0's clip space, for the shadow map
+    };
+    struct PixelIn {
+        glm::vec4 position;
+        glm::vec2 tex;
+        glm::vec3 normal;
+        glm::vec3 tangent;
+        glm::vec3 binormal;
+        glm::vec3 position3D;
+        glm::vec4 light_view_position;
+    };
+
+    // Constants (matrices, tessellation, heightmap: in TerrainTessellation).
+    LightBuffer light;
+    LightMatrixBuffer light_matrices;  ///< light 0's, for the shadow map
+    ShadowMap shadow;                  ///< nothing bound: no shadows
+    pipeline::TextureView normal_map;
+    pipeline::TextureView texture;
+    pipeline::SamplerState normal_sampler = trilinear_sampler(pipeline::TextureAddressMode::Clamp);
+    pipeline::SamplerState texture_sampler = trilinear_sampler(pipeline::TextureAddressMode::Wrap);
+    float texture_repeat = 8.0f;  ///< the colour texture repeats this many times across the plane
+    TangentRule tangent_rule = TangentRule::TextureAligned;
+
+    // Domain shader: the shared surface point, plus light 0's clip-space position.
+    DomainOut domain(const TessellationFactors&, const glm::vec2& uv, const OutputPatch& patch) const {
+        const TerrainPoint p = surface_point(uv, patch);
+        return {p.clip, p.tex, p.normal, p.world, to_light_clip(light_matrices, glm::vec4(p.world, 1.0f))};
+    }
+
+    // Geometry shader.
+    void geometry(const std::array<DomainOut, 3>& tri, pipeline::TriangleStream<PixelIn>& out) const {
+        // Face normal, binormal and tangent (see tangent_frame).
+        const TangentFrame frame =
+            tangent_frame({tri[0].position3D, tri[1].position3D, tri[2].position3D}, {tri[0].tex, tri[1].tex, tri[2].tex},
+                          tri[0].normal + tri[1].normal + tri[2].normal, tangent_rule);
+        // "Streams the output position, texture, colour and position3D of the three vertices.
+        // These are the same as the input."
+        for (const DomainOut& v : tri) {
+            out.Append({v.position, v.tex, frame.normal, frame.tangent, frame.binormal, v.position3D,
+                        v.light_view_position});
+        }
+        out.RestartStrip();
+    }
+
+    // Pixel shader.
+    glm::vec4 pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
+        using namespace pipeline::hlsl;
+        const glm::vec2 ddx_tex = quad.ddx(&PixelIn::tex);
+        const glm::vec2 ddy_tex = quad.ddy(&PixelIn::tex);
+        // "Samples the texture to find the colour of this pixel" (repeated across the plane:
+        // the derivatives of tex * repeat are repeat times those of tex).
+        const glm::vec4 texture_colour = texture.Sample(texture_sampler, in.tex * texture_repeat,
+                                                        ddx_tex * texture_repeat, ddy_tex * texture_repeat);
+        // "Samples the normal map to find the value the correct normal at that pixel."
+        const glm::vec4 bump_map = normal_map.Sample(normal_sampler, in.tex, ddx_tex, ddy_tex);
+        // "Multiplies the normal by two and minuses one ... between -1 and 1."
+        const glm::vec3 bump = glm::vec3(bump_map) * 2.0f - 1.0f;
+        // "Finds the correct normal by multiplying the normal map's x value by the tangent, the
+        // y value by the normal and the z value by the binormal."
+        glm::vec3 normal = bump.x * in.tangent + bump.y * in.normal + bump.z * in.binormal;
+        const float n2 = dot(normal, normal);
+        normal = n2 > 0.0f ? normal * rsqrt(n2) : in.normal;
+        // "Sets the colour to the ambient light value."
+        glm::vec3 colour = light.ambient_colour;
+        // "Checks if the light direction is set to (0,0,0) (meaning that it is a point light).
+        // If it is, sets the light direction as the negative of the pixel position minus the
+        // light position. If it is not, takes the negative of the light's direction."
+        const glm::vec3 light_dir = light.light_direction == glm::vec3(0.0f)
+                                        ? -(in.position3D - light.light_position)
+                                        : -light.light_direction;
+        // "Normalises the light direction vector." (A point light exactly at the pixel lights
+        // nothing rather than giving NaN.)
+        const glm::vec3 to_light = unit_or_zero(light_dir);
+        // "Finds the intensity of the light": saturate(dot(normal, light direction)), or zero.
+        const float intensity = max(saturate(dot(normal, to_light)), 0.0f);
+        // "If light intensity is greater than zero, the diffuse colour multiplied by the light
+        // intensity and adds it to the colour of the pixel, then clamps this between 0 and 1":
+        // only as far as light 0's shadow map says the pixel is lit (SCENE.md).
+        if (intensity > 0.0f) {
+            const float lit = shadow.lit(in.light_view_position);
+            colour = saturate(colour + light.diffuse_colour * (intensity * lit));
+        }
+        // "Multiplies to colour by the texture colour."
+        return glm::vec4(colour * glm::vec3(texture_colour), texture_colour.w);
+    }
+
+    /// Throws std::invalid_argument naming the bad value (see TerrainTessellation::validate,
+    /// ShadowMap::validate), a non-finite light or texture repeat, or an invalid sampler.
+    void validate() const {
+        TerrainTessellation::validate(name);
+        shadow.validate(name);
+        detail::require_finite(name, "the ambient colour", light.ambient_colour);
+        detail::require_finite(name, "the diffuse colour", light.diffuse_colour);
+        detail::require_finite(name, "the light position", light.light_position);
+        detail::require_finite(name, "the light direction", light.light_direction);
+        detail::require_finite(name, "the light view matrix", light_matrices.light_view);
+        detail::require_finite(name, "the light projection matrix", light_matrices.light_projection);
+        detail::require_finite(name, "the texture repeat", texture_repeat);
+        detail::require_sampler(name, "the normal-map sampler", normal_sampler);
+        detail::require_sampler(name, "the texture sampler", texture_sampler);
+    }
+};
+
+}  // namespace tessera::shaders

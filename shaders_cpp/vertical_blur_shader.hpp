@@ -1,0 +1,18 @@
+// The seed's VerticalBlurShader: "almost identical to the horizontal blur shader, however it
+// takes the colour values from the four texels above and below the current texel not left and
+// right." Pass 5.
+//
+// Stages: vertex, pixel; the implementation is BlurShader (blur_shader.hpp), shared with the
+// HorizontalBlurShader. `screen.screen_size` is the screen height.
+#pragma once
+
+#include "shaders_cpp/blur_shader.hpp"
+
+namespace tessera::shaders {
+
+struct VerticalBlurShader : BlurShader<BlurDirection::Vertical> {
+    static constexpr const char* name = "VerticalBlurShader";
+    void validate() const { BlurShader::validate(name); }
+};
+
+}  // namespace tessera::shaders
