@@ -1,5 +1,6 @@
-// Single-threaded draw-path rates at 1920 x 1080: fill rate of screen-covering triangles and the
-// rate of 100k small (about 10 pixel) triangles. Release builds only.
+// Draw-path rates at 1920 x 1080 with 1 and 2 threads (the benchmark's argument): fill rate of
+// screen-covering flat and textured triangles, 100k small (about 10 pixel) triangles, and a
+// depth-only pass. Release builds only; scripts/bench.sh prints the table with the ratios.
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -7,6 +8,8 @@
 #include <glm/vec2.hpp>
 
 #include "pipeline/pipeline.hpp"
+#include "pipeline/texture.hpp"
+#include "allocation_counter.hpp"
 
 using namespace tessera;
 
@@ -24,13 +27,50 @@ struct FlatShader {
     glm::vec4 pixel(const Vertex& in) const { return in.colour; }
 };
 
+/// The same with a trilinearly filtered, repeated 256 x 256 texture, its mip level from the
+/// quad's derivatives.
+struct TexturedShader {
+    struct Out {
+        glm::vec4 position;
+        glm::vec2 uv;
+    };
+    pipeline::TextureView texture;
+    pipeline::SamplerState sampler;
+    Out vertex(const Vertex& v) const { return {v.position, glm::vec2(v.position.x, -v.position.y) * 4.0f}; }
+    glm::vec4 pixel(const Out& in, const pipeline::PixelContext<Out>& q) const {
+        return pipeline::Sample(texture, sampler, in.uv, q.ddx(&Out::uv), q.ddy(&Out::uv));
+    }
+};
+
+/// Depth only: no pixel stage.
+struct DepthOnlyShader {
+    Vertex vertex(const Vertex& v) const { return v; }
+};
+
+pipeline::Texture2D checker_texture() {
+    std::vector<std::uint8_t> texels(256 * 256 * 4);
+    for (int y = 0; y < 256; ++y) {
+        for (int x = 0; x < 256; ++x) {
+            const std::uint8_t c = ((x / 16 + y / 16) & 1) ? 230 : 40;
+            std::uint8_t* t = &texels[std::size_t(y * 256 + x) * 4];
+            t[0] = c;
+            t[1] = std::uint8_t(x);
+            t[2] = std::uint8_t(y);
+            t[3] = 255;
+        }
+    }
+    pipeline::Texture2D texture(texels, 256, 256, 4);
+    texture.generate_mips();
+    return texture;
+}
+
 struct Frame {
     raster::Surface colour{width, height, raster::Format::R8G8B8A8_UNORM};
     raster::Surface depth{width, height, raster::Format::D32_FLOAT};
     pipeline::RenderTargets targets;
     pipeline::PipelineState state;
     pipeline::Renderer renderer;
-    Frame() {
+    explicit Frame(int threads) : renderer({threads}) {
         targets.color[0] = &colour;
         targets.depth = &depth;
         state.viewport = pipeline::full_viewport(width, height);
@@ -69,31 +109,66 @@ std::vector<Vertex> small_triangles(int count) {
     return v;
 }
 
-void BM_FillRate(benchmark::State& st) {
-    Frame f;
-    const auto quads = fullscreen_layers(4);
-    std::uint64_t pixels = 0;
+/// Reports the rates and the allocations of a steady-state iteration.
+template <class Run>
+void measure(benchmark::State& st, Run&& run) {
+    std::uint64_t pixels = 0, triangles = 0, allocations = 0;
+    run();  // warm-up: arenas reach their steady size
     for (auto _ : st) {
-        f.depth.clear(glm::vec4(1.0f));
-        pixels += f.renderer.draw(FlatShader{}, std::span<const Vertex>(quads), f.state, f.targets).pixels_shaded;
+        const std::uint64_t before = bench::allocation_count();
+        const pipeline::DrawStats s = run();
+        allocations += bench::allocation_count() - before;
+        pixels += s.pixels_shaded;
+        triangles += s.rasterized;
     }
     st.counters["Mpixels/s"] = benchmark::Counter(double(pixels) / 1e6, benchmark::Counter::kIsRate);
+    st.counters["Mtriangles/s"] = benchmark::Counter(double(triangles) / 1e6, benchmark::Counter::kIsRate);
+    st.counters["allocs/iter"] = benchmark::Counter(double(allocations), benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_FillRate)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FillFlat(benchmark::State& st) {
+    Frame f(int(st.range(0)));
+    const auto quads = fullscreen_layers(4);
+    measure(st, [&] {
+        f.depth.clear(glm::vec4(1.0f));
+        return f.renderer.draw(FlatShader{}, std::span<const Vertex>(quads), f.state, f.targets);
+    });
+}
+BENCHMARK(BM_FillFlat)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FillTextured(benchmark::State& st) {
+    Frame f(int(st.range(0)));
+    const auto quads = fullscreen_layers(2);
+    const pipeline::Texture2D texture = checker_texture();
+    TexturedShader shader;
+    shader.texture = texture;
+    shader.sampler.filter = pipeline::Filter::Trilinear;
+    measure(st, [&] {
+        f.depth.clear(glm::vec4(1.0f));
+        return f.renderer.draw(shader, std::span<const Vertex>(quads), f.state, f.targets);
+    });
+}
+BENCHMARK(BM_FillTextured)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_SmallTriangles(benchmark::State& st) {
-    Frame f;
+    Frame f(int(st.range(0)));
     const auto tris = small_triangles(100000);
-    std::uint64_t triangles = 0, pixels = 0;
-    for (auto _ : st) {
+    measure(st, [&] {
         f.depth.clear(glm::vec4(1.0f));
-        const auto s = f.renderer.draw(FlatShader{}, std::span<const Vertex>(tris), f.state, f.targets);
-        triangles += s.rasterized;
-        pixels += s.pixels_shaded;
-    }
-    st.counters["Mtriangles/s"] = benchmark::Counter(double(triangles) / 1e6, benchmark::Counter::kIsRate);
-    st.counters["Mpixels/s"] = benchmark::Counter(double(pixels) / 1e6, benchmark::Counter::kIsRate);
+        return f.renderer.draw(FlatShader{}, std::span<const Vertex>(tris), f.state, f.targets);
+    });
 }
-BENCHMARK(BM_SmallTriangles)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SmallTriangles)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_DepthOnly(benchmark::State& st) {
+    Frame f(int(st.range(0)));
+    const auto quads = fullscreen_layers(4);
+    f.targets.color[0] = nullptr;
+    measure(st, [&] {
+        f.depth.clear(glm::vec4(1.0f));
+        return f.renderer.draw(DepthOnlyShader{}, std::span<const Vertex>(quads), f.state, f.targets);
+    });
+}
+BENCHMARK(BM_DepthOnly)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

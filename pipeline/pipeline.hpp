@@ -468,27 +468,19 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
             const raster::PrimitiveSetup& prim = primitives[index];
             const float* planes = primitives_.planes(prim);
             raster::rasterize(prim, rect, [&](const raster::QuadFragment& q) {
-                std::array<float, 4> depths;
-                std::array<std::array<float, stride>, 4> lanes;
+                // Lane by lane across the quad, so that the compiler can vectorise each plane.
+                const auto eval = [&](int plane, int lane) {
+                    const float* p = planes + plane * 3;
+                    return p[0] + q.l1[std::size_t(lane)] * p[1] + q.l2[std::size_t(lane)] * p[2];
+                };
+                std::array<float, 4> z, depths;
                 for (int lane = 0; lane < 4; ++lane) {
-                    const float l1 = q.l1[std::size_t(lane)], l2 = q.l2[std::size_t(lane)];
-                    const auto eval = [&](int plane) {
-                        const float* p = planes + plane * 3;
-                        return p[0] + l1 * p[1] + l2 * p[2];
-                    };
-                    const float z = eval(0);
-                    const float w = 1.0f / eval(1);
-                    auto& f = lanes[std::size_t(lane)];
-                    f[0] = float(q.x + (lane & 1)) + 0.5f;
-                    f[1] = float(q.y + (lane >> 1)) + 0.5f;
-                    f[2] = z;
-                    f[3] = w;
-                    for (int k = 0; k < attribute_count; ++k) f[std::size_t(4 + k)] = eval(2 + k) * w;
-                    depths[std::size_t(lane)] = z < min_depth ? min_depth : (z > max_depth ? max_depth : z);
+                    z[std::size_t(lane)] = eval(0, lane);
+                    const float d = z[std::size_t(lane)];
+                    depths[std::size_t(lane)] = d < min_depth ? min_depth : (d > max_depth ? max_depth : d);
                 }
-                const auto pixel_of = [&](int lane) { return std::pair{q.x + (lane & 1), q.y + (lane >> 1)}; };
                 const auto depth_passes = [&](int lane) {
-                    const auto [x, y] = pixel_of(lane);
+                    const int x = q.x + (lane & 1), y = q.y + (lane >> 1);
                     if (!raster::compare(state.depth.func, depths[std::size_t(lane)], depth->load_depth(x, y))) {
                         return false;
                     }
@@ -496,13 +488,32 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
                     return true;
                 };
                 unsigned mask = q.mask;
-                // Early depth: without discard the order cannot be observed.
+                // Early depth, before any interpolation: without discard the order cannot be observed.
                 if (depth && !may_discard) {
                     for (int lane = 0; lane < 4; ++lane) {
                         if ((mask & (1u << lane)) && !depth_passes(lane)) mask &= ~(1u << lane);
                     }
                 }
                 if (mask == 0) return;
+                // Planes across the four lanes (vectorisable), then gathered into each lane's input.
+                std::array<float, 4> w;
+                for (int lane = 0; lane < 4; ++lane) w[std::size_t(lane)] = 1.0f / eval(1, lane);
+                std::array<std::array<float, 4>, stride> across;
+                for (int lane = 0; lane < 4; ++lane) {
+                    across[0][std::size_t(lane)] = float(q.x + (lane & 1)) + 0.5f;
+                    across[1][std::size_t(lane)] = float(q.y + (lane >> 1)) + 0.5f;
+                    across[2][std::size_t(lane)] = z[std::size_t(lane)];
+                    across[3][std::size_t(lane)] = w[std::size_t(lane)];
+                }
+                for (int k = 0; k < attribute_count; ++k) {
+                    for (int lane = 0; lane < 4; ++lane) {
+                        across[std::size_t(4 + k)][std::size_t(lane)] = eval(2 + k, lane) * w[std::size_t(lane)];
+                    }
+                }
+                std::array<std::array<float, stride>, 4> lanes;
+                for (int k = 0; k < stride; ++k) {
+                    for (int lane = 0; lane < 4; ++lane) lanes[std::size_t(lane)][std::size_t(k)] = across[std::size_t(k)][std::size_t(lane)];
+                }
                 if constexpr (has_pixel) {
                     std::array<PixelIn, 4> quad;
                     for (int lane = 0; lane < 4; ++lane) {
@@ -528,7 +539,7 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
                             else return result;
                         }();
                         using Out = std::decay_t<decltype(out)>;
-                        const auto [x, y] = pixel_of(lane);
+                        const int x = q.x + (lane & 1), y = q.y + (lane >> 1);
                         for (int t = 0; t < detail::target_count<Out>::value; ++t) {
                             raster::Surface* target = targets.color[std::size_t(t)];
                             if (!target) continue;

@@ -78,17 +78,4 @@ glm::vec4 blend(const TargetBlend& st, glm::vec4 src, glm::vec4 dest, const glm:
     return out;
 }
 
-void merge_pixel(Surface& target, int x, int y, const TargetBlend& st, const glm::vec4& src, const glm::vec4& factor) {
-    if (!st.enable && st.write_mask == WriteAll) {
-        target.store(x, y, src);
-        return;
-    }
-    const glm::vec4 dest = target.load(x, y);
-    glm::vec4 value = st.enable ? blend(st, src, dest, factor, target.format()) : src;
-    for (int c = 0; c < 4; ++c) {
-        if (!(st.write_mask & (1u << c))) value[c] = dest[c];
-    }
-    target.store(x, y, value);
-}
-
 }  // namespace tessera::raster

@@ -59,7 +59,18 @@ struct BlendState {
 glm::vec4 blend(const TargetBlend& state, glm::vec4 src, glm::vec4 dest, const glm::vec4& factor, Format format);
 
 /// Blends (when enabled) and writes one pixel under the write mask.
-void merge_pixel(Surface& target, int x, int y, const TargetBlend& state, const glm::vec4& src,
-                 const glm::vec4& factor);
+inline void merge_pixel(Surface& target, int x, int y, const TargetBlend& state, const glm::vec4& src,
+                        const glm::vec4& factor) {
+    if (!state.enable && state.write_mask == WriteAll) {
+        target.store(x, y, src);
+        return;
+    }
+    const glm::vec4 dest = target.load(x, y);
+    glm::vec4 value = state.enable ? blend(state, src, dest, factor, target.format()) : src;
+    for (int c = 0; c < 4; ++c) {
+        if (!(state.write_mask & (1u << c))) value[c] = dest[c];
+    }
+    target.store(x, y, value);
+}
 
 }  // namespace tessera::raster

@@ -96,19 +96,19 @@ void emit_single(const PrimitiveSetup& s, int x, int y, Sink& sink) {
     sink(q);
 }
 
-/// Pixels of a block (at most 8 x 8, bit y * 8 + x) whose centres a triangle covers. The loops
-/// are plain so that the compiler vectorises them; compiled for AVX2 and a portable default,
-/// picked at run time.
-[[gnu::target_clones("avx2", "default")]] inline std::uint64_t block_coverage(const PrimitiveSetup& s, int x0,
-                                                                               int y0, int w, int h) {
+/// Pixels of the 8 x 8 block at (bx, by) whose centres a triangle covers, within columns
+/// [x0, x1) and rows [y0, y1) of the block (bit y * 8 + x). The loops are plain so that the
+/// compiler vectorises them; compiled for AVX2 and a portable default, picked at run time.
+[[gnu::target_clones("avx2", "default")]] inline std::uint64_t block_coverage(const PrimitiveSetup& s, int bx, int by,
+                                                                               int x0, int x1, int y0, int y1) {
     std::uint64_t mask = 0;
-    for (int y = 0; y < h; ++y) {
-        const std::int64_t py = pixel_centre(y0 + y);
+    for (int y = y0; y < y1; ++y) {
+        const std::int64_t py = pixel_centre(by + y);
         std::int64_t row[3];
-        for (int i = 0; i < 3; ++i) row[i] = s.a[i] * pixel_centre(x0) + s.b[i] * py + s.c[i];
+        for (int i = 0; i < 3; ++i) row[i] = s.a[i] * pixel_centre(bx) + s.b[i] * py + s.c[i];
         unsigned bits = 0;
         for (int x = 0; x < 8; ++x) {
-            bool in = x < w;
+            bool in = x >= x0 && x < x1;
             for (int i = 0; i < 3; ++i) in = in && row[i] + s.a[i] * subpixel_one * x > s.threshold[i];
             bits |= unsigned(in) << x;
         }
@@ -125,15 +125,16 @@ void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
     // pixels' centres (the functions are linear, so the corners bound the block), evaluated per
     // pixel only where an edge crosses them.
     const int bx0 = r.left & ~(block_size - 1), by0 = r.top & ~(block_size - 1);
+    const std::int64_t step = subpixel_one;
     for (int by = by0; by < r.bottom; by += block_size) {
         for (int bx = bx0; bx < r.right; bx += block_size) {
-            const int x0 = std::max(bx, r.left), y0 = std::max(by, r.top);
-            const int x1 = std::min(bx + block_size, r.right), y1 = std::min(by + block_size, r.bottom);
-            const int w = x1 - x0, h = y1 - y0;
+            // The block's part inside r, relative to the block.
+            const int x0 = std::max(bx, r.left) - bx, y0 = std::max(by, r.top) - by;
+            const int x1 = std::min(bx + block_size, r.right) - bx, y1 = std::min(by + block_size, r.bottom) - by;
             bool reject = false, accept = true;
             for (int i = 0; i < 3 && !reject; ++i) {
-                const std::int64_t e00 = s.a[i] * pixel_centre(x0) + s.b[i] * pixel_centre(y0) + s.c[i];
-                const std::int64_t dx = s.a[i] * subpixel_one * (w - 1), dy = s.b[i] * subpixel_one * (h - 1);
+                const std::int64_t e00 = s.a[i] * pixel_centre(bx + x0) + s.b[i] * pixel_centre(by + y0) + s.c[i];
+                const std::int64_t dx = s.a[i] * step * (x1 - 1 - x0), dy = s.b[i] * step * (y1 - 1 - y0);
                 const std::int64_t lo = e00 + std::min<std::int64_t>(dx, 0) + std::min<std::int64_t>(dy, 0);
                 const std::int64_t hi = e00 + std::max<std::int64_t>(dx, 0) + std::max<std::int64_t>(dy, 0);
                 reject = hi <= s.threshold[i];
@@ -142,31 +143,34 @@ void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
             if (reject) continue;
             std::uint64_t mask;
             if (accept) {
-                const std::uint64_t row = (w == 8) ? 0xFFu : ((1u << w) - 1u);
+                const std::uint64_t row = ((1u << x1) - 1u) & ~((1u << x0) - 1u);
                 mask = 0;
-                for (int y = 0; y < h; ++y) mask |= row << (8 * y);
+                for (int y = y0; y < y1; ++y) mask |= row << (8 * y);
             } else {
-                mask = block_coverage(s, x0, y0, w, h);
+                mask = block_coverage(s, bx, by, x0, x1, y0, y1);
                 if (mask == 0) continue;
             }
-            // Quads: 2 x 2 pixels at even coordinates; the block's pixel (x, y) is bit
-            // (y - y0) * 8 + (x - x0).
+            // Quads at even offsets of the block; their weights from the exact edge functions,
+            // stepped in integers from the quad's first pixel.
             for (int qy = y0 & ~1; qy < y1; qy += 2) {
-                for (int qx = x0 & ~1; qx < x1; qx += 2) {
-                    unsigned qmask = 0;
-                    for (int lane = 0; lane < 4; ++lane) {
-                        const int x = qx + (lane & 1) - x0, y = qy + (lane >> 1) - y0;
-                        if (x >= 0 && x < w && y >= 0 && y < h && ((mask >> (y * 8 + x)) & 1u)) qmask |= 1u << lane;
-                    }
+                const std::int64_t py = pixel_centre(by + qy);
+                std::int64_t e1 = s.a[1] * pixel_centre(bx + (x0 & ~1)) + s.b[1] * py + s.c[1];
+                std::int64_t e2 = s.a[2] * pixel_centre(bx + (x0 & ~1)) + s.b[2] * py + s.c[2];
+                for (int qx = x0 & ~1; qx < x1; qx += 2, e1 += 2 * step * s.a[1], e2 += 2 * step * s.a[2]) {
+                    const unsigned qmask = unsigned((mask >> (qy * 8 + qx)) & 3u) |
+                                           unsigned((mask >> ((qy + 1) * 8 + qx)) & 3u) << 2;
                     if (qmask == 0) continue;
                     QuadFragment q;
-                    q.x = qx;
-                    q.y = qy;
+                    q.x = bx + qx;
+                    q.y = by + qy;
                     q.mask = qmask;
+                    const std::int64_t e1s[4] = {e1, e1 + step * s.a[1], e1 + step * s.b[1],
+                                                 e1 + step * (s.a[1] + s.b[1])};
+                    const std::int64_t e2s[4] = {e2, e2 + step * s.a[2], e2 + step * s.b[2],
+                                                 e2 + step * (s.a[2] + s.b[2])};
                     for (int lane = 0; lane < 4; ++lane) {
-                        const std::int64_t px = pixel_centre(qx + (lane & 1)), py = pixel_centre(qy + (lane >> 1));
-                        q.l1[std::size_t(lane)] = float(s.a[1] * px + s.b[1] * py + s.c[1]) * s.inv_area2;
-                        q.l2[std::size_t(lane)] = float(s.a[2] * px + s.b[2] * py + s.c[2]) * s.inv_area2;
+                        q.l1[std::size_t(lane)] = float(e1s[lane]) * s.inv_area2;
+                        q.l2[std::size_t(lane)] = float(e2s[lane]) * s.inv_area2;
                     }
                     sink(q);
                 }

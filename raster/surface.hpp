@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -20,12 +21,25 @@ enum class Format : std::uint8_t {
 };
 
 std::string_view format_name(Format format);
-std::size_t bytes_per_texel(Format format);
+constexpr std::size_t bytes_per_texel(Format format) {
+    switch (format) {
+    case Format::R8_UNORM: return 1;
+    case Format::R8G8B8A8_UNORM: return 4;
+    case Format::R32_FLOAT: return 4;
+    case Format::R32G32B32A32_FLOAT: return 16;
+    case Format::D32_FLOAT: return 4;
+    }
+    return 0;
+}
 int channel_count(Format format);
 bool is_depth_format(Format format);
 
 /// D3D11 FLOAT -> UNORM8: NaN -> 0, clamp to [0, 1], then round to nearest.
-std::uint8_t float_to_unorm8(float value);
+inline std::uint8_t float_to_unorm8(float value) {
+    const float positive = value > 0.0f ? value : 0.0f;  // also NaN
+    const float clamped = positive < 1.0f ? positive : 1.0f;
+    return std::uint8_t(clamped * 255.0f + 0.5f);
+}
 inline float unorm8_to_float(std::uint8_t value) { return float(value) * (1.0f / 255.0f); }
 
 /// The largest width or height of a surface (D3D11_REQ_TEXTURE2D_U_OR_V_DIMENSION).
@@ -45,8 +59,45 @@ public:
     Format format() const { return format_; }
     bool empty() const { return width_ == 0; }
 
-    glm::vec4 load(int x, int y) const;
-    void store(int x, int y, const glm::vec4& value);
+    // Inline: the output merger calls these per pixel.
+    glm::vec4 load(int x, int y) const {
+        const std::byte* p = texel_address(x, y);
+        switch (format_) {
+        case Format::R8_UNORM: return {unorm8_to_float(std::uint8_t(p[0])), 0.0f, 0.0f, 1.0f};
+        case Format::R8G8B8A8_UNORM:
+            return {unorm8_to_float(std::uint8_t(p[0])), unorm8_to_float(std::uint8_t(p[1])),
+                    unorm8_to_float(std::uint8_t(p[2])), unorm8_to_float(std::uint8_t(p[3]))};
+        case Format::R32_FLOAT:
+        case Format::D32_FLOAT: {
+            float v;
+            std::memcpy(&v, p, sizeof v);
+            return {v, 0.0f, 0.0f, 1.0f};
+        }
+        case Format::R32G32B32A32_FLOAT: {
+            glm::vec4 v;
+            std::memcpy(&v, p, sizeof v);
+            return v;
+        }
+        }
+        return {};
+    }
+    void store(int x, int y, const glm::vec4& value) {
+        std::byte* p = texel_address(x, y);
+        switch (format_) {
+        case Format::R8_UNORM: p[0] = std::byte(float_to_unorm8(value.x)); break;
+        case Format::R8G8B8A8_UNORM: {
+            const std::uint32_t packed = std::uint32_t(float_to_unorm8(value.x)) |
+                                         std::uint32_t(float_to_unorm8(value.y)) << 8 |
+                                         std::uint32_t(float_to_unorm8(value.z)) << 16 |
+                                         std::uint32_t(float_to_unorm8(value.w)) << 24;
+            std::memcpy(p, &packed, sizeof packed);
+            break;
+        }
+        case Format::R32_FLOAT:
+        case Format::D32_FLOAT: std::memcpy(p, &value.x, sizeof(float)); break;
+        case Format::R32G32B32A32_FLOAT: std::memcpy(p, &value, sizeof value); break;
+        }
+    }
     void clear(const glm::vec4& value);
 
     float load_depth(int x, int y) const { return reinterpret_cast<const float*>(data_.data())[index(x, y)]; }
