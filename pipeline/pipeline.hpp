@@ -284,7 +284,7 @@ DrawStats Renderer::draw(const Shader& shader, std::span<const Vertex> vertices,
     raster::validate(state.viewport);
     if constexpr (tessellates) {
         if (state.topology.kind != Topology::PatchList || state.topology.control_points != Shader::input_control_points) {
-            throw std::invalid_argument(shader_name<Shader>() + " takes patches of " +
+            throw std::invalid_argument(std::string(shader_name<Shader>()) + " takes patches of " +
                                         std::to_string(Shader::input_control_points) +
                                         " control points; the draw's topology must be that patch list");
         }
@@ -312,7 +312,7 @@ DrawStats Renderer::draw(const Shader& shader, std::span<const Vertex> vertices,
     const std::size_t chunk_size = tessellates ? patches_per_chunk : primitives_per_chunk;
     const std::size_t chunk_count = (count + chunk_size - 1) / chunk_size;
     prepare_chunks(chunk_count, stride - 4, clip, state.rasterizer);
-    const std::string name = shader_name<Shader>();
+    const std::string_view name = shader_name<Shader>();
 
     pool_.parallel_for(chunk_count, [&](std::size_t c, int worker_index) {
         Chunk& chunk = chunks_[c];
@@ -331,7 +331,7 @@ DrawStats Renderer::draw(const Shader& shader, std::span<const Vertex> vertices,
                 static_assert(std::is_same_v<typename G::Input, T>,
                               "the geometry stage's input must be the previous stage's output type");
                 if (k != G::input_vertices) {
-                    throw std::invalid_argument(name + "'s geometry stage takes primitives of " +
+                    throw std::invalid_argument(std::string(name) + "'s geometry stage takes primitives of " +
                                                 std::to_string(G::input_vertices) + " vertices, the draw makes " +
                                                 std::to_string(k));
                 }

@@ -36,8 +36,8 @@ using OutputPatch = Patch<T, N>;
 
 /// The name of a shader for error messages: its `name` member if it has one, else its type.
 template <class S>
-std::string shader_name() {
-    if constexpr (requires { S::name; }) return std::string(S::name);
+std::string_view shader_name() {
+    if constexpr (requires { S::name; }) return S::name;
     else return typeid(S).name();
 }
 

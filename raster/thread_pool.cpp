@@ -28,7 +28,7 @@ ThreadPool::~ThreadPool() {
     for (auto& t : workers_) t.join();
 }
 
-void ThreadPool::drain(const std::function<void(std::size_t, int)>& job, std::size_t count, int worker) {
+void ThreadPool::drain(TaskRef job, std::size_t count, int worker) {
     for (;;) {
         const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
         if (i >= count) return;
@@ -45,7 +45,7 @@ void ThreadPool::drain(const std::function<void(std::size_t, int)>& job, std::si
 void ThreadPool::run_worker(int worker) {
     std::uint64_t seen = 0;
     for (;;) {
-        const std::function<void(std::size_t, int)>* job;
+        const TaskRef* job;
         std::size_t count;
         {
             std::unique_lock lock(mutex_);
@@ -65,7 +65,7 @@ void ThreadPool::run_worker(int worker) {
     }
 }
 
-void ThreadPool::parallel_for(std::size_t count, const std::function<void(std::size_t, int)>& fn) {
+void ThreadPool::parallel_for(std::size_t count, TaskRef fn) {
     if (count == 0) return;
     if (workers_.empty() || count == 1) {
         for (std::size_t i = 0; i < count; ++i) fn(i, 0);

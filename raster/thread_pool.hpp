@@ -7,12 +7,23 @@
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
-#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
 
 namespace tessera::raster {
+
+/// A non-owning reference to a callable (std::function would allocate for large captures).
+class TaskRef {
+public:
+    template <class F>
+    TaskRef(const F& f) : object_(&f), call_([](const void* o, std::size_t i, int w) { (*static_cast<const F*>(o))(i, w); }) {}
+    void operator()(std::size_t index, int worker) const { call_(object_, index, worker); }
+
+private:
+    const void* object_;
+    void (*call_)(const void*, std::size_t, int);
+};
 
 class ThreadPool {
 public:
@@ -27,16 +38,16 @@ public:
 
     /// Calls fn(index, worker) for every index in [0, count), worker in [0, size()), and returns
     /// when all are done. The first exception thrown by fn is rethrown here.
-    void parallel_for(std::size_t count, const std::function<void(std::size_t, int)>& fn);
+    void parallel_for(std::size_t count, TaskRef fn);
 
 private:
     void run_worker(int worker);
-    void drain(const std::function<void(std::size_t, int)>& job, std::size_t count, int worker);
+    void drain(TaskRef job, std::size_t count, int worker);
 
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_, done_;
-    const std::function<void(std::size_t, int)>* job_ = nullptr;
+    const TaskRef* job_ = nullptr;
     std::size_t count_ = 0;
     std::atomic<std::size_t> next_{0};
     std::size_t finished_ = 0;  ///< workers done with the current generation
