@@ -18,14 +18,15 @@ void clip_and_setup(std::span<const float* const> vertices, int stride, std::uin
             return;
         }
     }
-    const int n = raster::clip_primitive(vertices, stride, band, scratch);
+    const float* clipped[raster::max_clipped_vertices];
+    const int n = raster::clip_primitive(vertices, stride, band, scratch, clipped);
     if (n == 0) {
         ++counters.clipped_away;
         return;
     }
     raster::ScreenVertex screen[raster::max_clipped_vertices];
-    for (int i = 0; i < n; ++i) screen[i] = project(scratch.vertex(i), viewport);
-    const auto attributes = [&](int i) { return scratch.vertex(i) + 4; };
+    for (int i = 0; i < n; ++i) screen[i] = project(clipped[i], viewport);
+    const auto attributes = [&](int i) { return clipped[i] + 4; };
     if (vertices.size() == 1) {
         out.add_point(screen[0], attributes(0), primitive_id);
     } else if (vertices.size() == 2) {

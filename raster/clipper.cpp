@@ -59,24 +59,36 @@ bool has_non_finite_position(const float* v) {
     return !(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]));
 }
 
-int clip_primitive(std::span<const float* const> in, int stride, const GuardBand& band, ClipBuffer& out) {
+namespace {
+/// Bit p set where the vertex lies outside plane p.
+unsigned outcode(const float* v, const GuardBand& b) {
+    const float x = v[0], y = v[1], z = v[2], w = v[3];
+    return unsigned(z < 0.0f) << Near | unsigned(w - z < 0.0f) << Far | unsigned(x - b.x_min * w < 0.0f) << Left |
+           unsigned(b.x_max * w - x < 0.0f) << Right | unsigned(y - b.y_min * w < 0.0f) << Bottom |
+           unsigned(b.y_max * w - y < 0.0f) << Top | unsigned(w - min_w < 0.0f) << MinW;
+}
+}  // namespace
+
+int clip_primitive(std::span<const float* const> in, int stride, const GuardBand& band, ClipBuffer& out,
+                   const float* (&result)[max_clipped_vertices]) {
     if (stride < 4 || stride > max_vertex_floats) {
         throw std::invalid_argument("vertex of " + std::to_string(stride) + " floats: must be 4 .. " +
                                     std::to_string(max_vertex_floats));
     }
     const int count = int(in.size());
-    unsigned any_outside = 0;
-    for (int p = 0; p < PlaneCount; ++p) {
-        int outside = 0;
-        for (const float* v : in) outside += distance(Plane(p), v, band) < 0.0f;
-        if (outside == count) return 0;  // wholly outside one plane
-        if (outside) any_outside |= 1u << p;
+    unsigned all_outside = ~0u, any_outside = 0;
+    for (const float* v : in) {
+        const unsigned code = outcode(v, band);
+        all_outside &= code;
+        any_outside |= code;
     }
+    if (all_outside) return 0;  // wholly outside one plane
+    if (any_outside == 0) {
+        for (int i = 0; i < count; ++i) result[i] = in[std::size_t(i)];
+        return count;
+    }
+    if (count == 1) return 0;
     const std::size_t bytes = std::size_t(stride) * sizeof(float);
-    if (count == 1 || any_outside == 0) {
-        for (int i = 0; i < count; ++i) std::memcpy(out.vertex(i), in[std::size_t(i)], bytes);
-        return any_outside == 0 ? count : 0;
-    }
 
     // Sutherland-Hodgman, ping-ponging between out and a scratch polygon.
     ClipBuffer scratch;
@@ -113,6 +125,7 @@ int clip_primitive(std::span<const float* const> in, int stride, const GuardBand
     if (src != &out) {
         for (int i = 0; i < n; ++i) std::memcpy(out.vertex(i), src->vertex(i), bytes);
     }
+    for (int i = 0; i < n; ++i) result[i] = out.vertex(i);
     return n;
 }
 

@@ -34,10 +34,13 @@ struct ClipBuffer {
 bool has_non_finite_position(const float* vertex);
 
 /// Clips a point (1), line (2) or triangle (3) whose vertices are `stride` floats each (position
-/// first). Writes the clipped polygon (or segment, or point) to out and returns its vertex count:
-/// 0 when nothing is left. Every attribute is interpolated with the position. A new vertex on a
-/// clipped edge is computed from the edge's inside end towards its outside end, so that the two
-/// triangles sharing an edge get the same vertex and no crack.
-int clip_primitive(std::span<const float* const> vertices, int stride, const GuardBand& band, ClipBuffer& out);
+/// first) and returns the vertex count of what is left (0 when nothing is), with `result`
+/// pointing at its vertices: the input itself when no plane cuts it (the common case, which
+/// copies nothing), else the clipped polygon (or segment) in out. Every attribute is
+/// interpolated with the position. A new vertex on a clipped edge is computed from the edge's
+/// inside end towards its outside end, so that the two triangles sharing an edge get the same
+/// vertex and no crack.
+int clip_primitive(std::span<const float* const> vertices, int stride, const GuardBand& band, ClipBuffer& out,
+                   const float* (&result)[max_clipped_vertices]);
 
 }  // namespace tessera::raster

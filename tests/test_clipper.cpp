@@ -51,12 +51,13 @@ TEST_CASE("clip_primitive keeps the inside and interpolates every attribute", "[
     band.x_min = band.y_min = -10.0f;
     band.x_max = band.y_max = 10.0f;
     raster::ClipBuffer out;
+    const float* result[raster::max_clipped_vertices];
     // z from -1 to 1 along x: the near plane z = 0 cuts the triangle's edges at their middles.
     const float a[5] = {-0.5f, 0.0f, -1.0f, 1.0f, 0.0f};
     const float b[5] = {0.5f, 0.0f, 1.0f, 1.0f, 10.0f};
     const float c[5] = {0.5f, 0.5f, 1.0f, 1.0f, 20.0f};
     const float* tri[3] = {a, b, c};
-    const int n = raster::clip_primitive(tri, 5, band, out);
+    const int n = raster::clip_primitive(tri, 5, band, out, result);
     REQUIRE(n == 4);
     for (int i = 0; i < n; ++i) CHECK(out.vertex(i)[2] >= 0.0f);
     // The vertex on edge a-b at z = 0: halfway, value 5, x 0.
@@ -74,7 +75,7 @@ TEST_CASE("clip_primitive keeps the inside and interpolates every attribute", "[
     const float l0[5] = {0.0f, 0.0f, 0.5f, 1.0f, 0.0f};
     const float l1[5] = {0.0f, 0.0f, 1.5f, 1.0f, 1.0f};
     const float* line[2] = {l0, l1};
-    REQUIRE(raster::clip_primitive(line, 5, band, out) == 2);
+    REQUIRE(raster::clip_primitive(line, 5, band, out, result) == 2);
     CHECK(out.vertex(0)[2] == 0.5f);
     CHECK(out.vertex(1)[2] == Approx(1.0f));
     CHECK(out.vertex(1)[4] == Approx(0.5f));
@@ -83,13 +84,15 @@ TEST_CASE("clip_primitive keeps the inside and interpolates every attribute", "[
 TEST_CASE("shared clipped edges produce the same vertex from both sides", "[clip]") {
     raster::GuardBand band{-10, 10, -10, 10};
     raster::ClipBuffer out1, out2;
+    const float* r1[raster::max_clipped_vertices];
+    const float* r2[raster::max_clipped_vertices];
     const float p[4] = {0.1f, 0.3f, -0.7f, 1.3f};
     const float q[4] = {0.9f, -0.2f, 0.8f, 2.1f};
     const float r[4] = {0.4f, 0.9f, 0.5f, 1.1f};
     const float s[4] = {-0.4f, 0.2f, 0.6f, 1.7f};
     const float* t1[3] = {p, q, r};
     const float* t2[3] = {q, p, s};  // shares edge p-q, in the other direction
-    const int n1 = raster::clip_primitive(t1, 4, band, out1), n2 = raster::clip_primitive(t2, 4, band, out2);
+    const int n1 = raster::clip_primitive(t1, 4, band, out1, r1), n2 = raster::clip_primitive(t2, 4, band, out2, r2);
     int shared = 0;
     for (int i = 0; i < n1; ++i) {
         for (int j = 0; j < n2; ++j) {
