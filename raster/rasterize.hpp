@@ -9,6 +9,15 @@
 #include "raster/fixed_point.hpp"
 #include "raster/primitive_setup.hpp"
 
+// Hot kernels are compiled for AVX2 and a portable default, chosen at load time (an ifunc).
+// ThreadSanitizer instruments the ifunc resolver, which then runs before its runtime and
+// crashes, so TSan builds get the portable kernel only.
+#if defined(__SANITIZE_THREAD__)
+#define TESSERA_AVX2_CLONES
+#else
+#define TESSERA_AVX2_CLONES [[gnu::target_clones("avx2", "default")]]
+#endif
+
 namespace tessera::raster {
 
 /// Lanes of a quad: 0 (x, y), 1 (x + 1, y), 2 (x, y + 1), 3 (x + 1, y + 1). Uncovered lanes are
@@ -98,8 +107,8 @@ void emit_single(const PrimitiveSetup& s, int x, int y, Sink& sink) {
 
 /// Pixels of the 8 x 8 block at (bx, by) whose centres a triangle covers, within columns
 /// [x0, x1) and rows [y0, y1) of the block (bit y * 8 + x). The loops are plain so that the
-/// compiler vectorises them; compiled for AVX2 and a portable default, picked at run time.
-[[gnu::target_clones("avx2", "default")]] inline std::uint64_t block_coverage(const PrimitiveSetup& s, int bx, int by,
+/// compiler vectorises them.
+TESSERA_AVX2_CLONES inline std::uint64_t block_coverage(const PrimitiveSetup& s, int bx, int by,
                                                                                int x0, int x1, int y0, int y1) {
     std::uint64_t mask = 0;
     for (int y = y0; y < y1; ++y) {
