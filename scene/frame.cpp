@@ -18,7 +18,7 @@ pipeline::DrawStats FrameStats::total() const {
     return t;
 }
 
-FrameRenderer::FrameRenderer(int /*threads: the tiled renderer's pool, coming*/) {}
+FrameRenderer::FrameRenderer(int threads) : renderer_({threads}) {}
 
 const raster::Surface& FrameRenderer::render(const FrameSettings& settings, FrameStats* stats) {
     // Until the snowfield's passes exist: the test scene, seen from the settings' camera.
