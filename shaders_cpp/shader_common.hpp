@@ -98,7 +98,15 @@ namespace detail {
 
 inline std::string describe(float v) { return std::to_string(v); }
 inline std::string describe(const glm::vec3& v) {
-    return "(" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")";
+    // Appended piece by piece: GCC 12's -Wrestrict misfires on "literal" + std::string.
+    std::string s(1, '(');
+    s += std::to_string(v.x);
+    s += ", ";
+    s += std::to_string(v.y);
+    s += ", ";
+    s += std::to_string(v.z);
+    s += ')';
+    return s;
 }
 inline bool finite(float v) { return std::isfinite(v); }
 inline bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
