@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -427,4 +428,21 @@ TEST_CASE("TessellationQuadShader end to end: a point light matches a hand compu
         INFO("pixel " << px << ", " << py);
         CHECK(t.at(px, py).x == Approx(std::min(1.0, 0.1 + 0.8 * intensity)).epsilon(1e-4));
     }
+}
+
+TEST_CASE("TessellationQuadShader and DepthShader: validate names the bad value", "[shaders]") {
+    TessellationQuadShader s;
+    CHECK_NOTHROW(s.validate());
+    s.tessellation.near_factor = 0.0f;
+    CHECK_THROWS_WITH(s.validate(), Catch::Contains("TessellationQuadShader") && Catch::Contains("tessellation factor") &&
+                                        Catch::Contains("0.000000"));
+    s.tessellation.near_factor = 16.0f;
+    s.tessellation.camera_position.y = std::numeric_limits<float>::infinity();
+    CHECK_THROWS_WITH(s.validate(), Catch::Contains("camera position") && Catch::Contains("inf"));
+    s.tessellation.camera_position.y = 0.0f;
+    s.heightmap.sampler.address_u = pipeline::TextureAddressMode(9);
+    CHECK_THROWS_WITH(s.validate(), Catch::Contains("heightmap sampler") && Catch::Contains("address_u"));
+    s.heightmap.sampler = shaders::bilinear_clamp_sampler();
+    s.shadow.sampler = shaders::point_clamp_sampler();  // not a comparison sampler
+    CHECK_THROWS_WITH(s.validate(), Catch::Contains("shadow-map sampler"));
 }
