@@ -5,6 +5,8 @@
 #include <random>
 #include <vector>
 
+#include <cmath>
+
 #include <glm/common.hpp>
 
 #include "pipeline/pipeline.hpp"
@@ -42,6 +44,50 @@ struct Sparkles {
     glm::vec4 pixel(const BusyVertex& in) const { return in.colour; }
 };
 
+/// Quad patches with factors that vary per patch: front-end work in the hull, tessellator and
+/// domain stages, cut into chunks.
+struct Hills {
+    static constexpr int input_control_points = 4;
+    static constexpr int output_control_points = 4;
+    static constexpr pipeline::Domain tessellation_domain = pipeline::Domain::Quad;
+    static constexpr pipeline::Partitioning partitioning = pipeline::Partitioning::FractionalOdd;
+    static constexpr pipeline::OutputTopology output_topology = pipeline::OutputTopology::TriangleCW;
+    struct Factors {
+        float edges[4];
+        float inside[2];
+    };
+    BusyVertex vertex(const BusyVertex& v) const { return v; }
+    BusyVertex hull(const pipeline::InputPatch<BusyVertex, 4>& p, int id) const { return p[std::size_t(id)]; }
+    Factors patch_constants(const pipeline::InputPatch<BusyVertex, 4>& p) const {
+        const float f = 1.0f + 8.0f * p[0].colour.x;
+        return {{f, f + 1.0f, f, f + 1.0f}, {f + 0.5f, f}};
+    }
+    BusyVertex domain(const Factors&, const glm::vec2& uv, const pipeline::OutputPatch<BusyVertex, 4>& p) const {
+        const auto mix = [&](auto BusyVertex::*m) {
+            return glm::mix(glm::mix(p[0].*m, p[1].*m, uv.x), glm::mix(p[3].*m, p[2].*m, uv.x), uv.y);
+        };
+        BusyVertex v{mix(&BusyVertex::position), mix(&BusyVertex::colour), 1.0f};
+        v.position.z = 0.5f + 0.3f * std::sin(9.0f * uv.x) * std::cos(7.0f * uv.y) * v.position.w;
+        return v;
+    }
+    glm::vec4 pixel(const BusyVertex& in) const { return in.colour; }
+};
+
+std::vector<BusyVertex> hill_patches(int n) {
+    std::vector<BusyVertex> v;
+    for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) {
+            const float x0 = -1.0f + 2.0f * float(i) / float(n), x1 = -1.0f + 2.0f * float(i + 1) / float(n);
+            const float y0 = 1.0f - 2.0f * float(j) / float(n), y1 = 1.0f - 2.0f * float(j + 1) / float(n);
+            const glm::vec4 c(float((i * 7 + j * 3) % 11) / 10.0f, 0.3f, 0.6f, 0.5f);
+            for (glm::vec2 p : {glm::vec2(x0, y0), glm::vec2(x1, y0), glm::vec2(x1, y1), glm::vec2(x0, y1)}) {
+                v.push_back({{p.x, p.y, 0.5f, 1.0f}, c, 1.0f});
+            }
+        }
+    }
+    return v;
+}
+
 std::vector<BusyVertex> busy_triangles(int count, std::uint32_t seed) {
     std::mt19937 rng(seed);
     // Triangles of up to a fifth of the target across, some reaching past its edges and the
@@ -78,6 +124,10 @@ std::vector<std::byte> render(int threads, int tile_size) {
     pipeline::Renderer renderer({threads, tile_size});
 
     const auto opaque = busy_triangles(1500, 1);
+    state.topology = pipeline::PrimitiveTopology::patch_list(4);
+    const auto patches = hill_patches(9);  // 81 patches: several chunks of the front end
+    renderer.draw(Hills{}, std::span<const BusyVertex>(patches), state, targets);
+    state.topology = {};
     renderer.draw(BusyShader{}, std::span<const BusyVertex>(opaque), state, targets);
     state.blend = raster::BlendState::alpha();
     state.depth.write = false;
