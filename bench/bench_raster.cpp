@@ -10,6 +10,7 @@
 #include "pipeline/pipeline.hpp"
 #include "pipeline/texture.hpp"
 #include "allocation_counter.hpp"
+#include "bench_targets.hpp"
 
 using namespace tessera;
 
@@ -64,18 +65,8 @@ pipeline::Texture2D checker_texture() {
     return texture;
 }
 
-struct Frame {
-    raster::Surface colour{width, height, raster::Format::R8G8B8A8_UNORM};
-    raster::Surface depth{width, height, raster::Format::D32_FLOAT};
-    pipeline::RenderTargets targets;
-    pipeline::PipelineState state;
-    pipeline::Renderer renderer;
-    explicit Frame(int threads) : renderer({threads}) {
-        targets.color[0] = &colour;
-        targets.depth = &depth;
-        state.viewport = pipeline::full_viewport(width, height);
-        state.rasterizer.cull = raster::CullMode::None;
-    }
+struct Frame : bench::BenchTargets {
+    explicit Frame(int threads) : BenchTargets(width, height, raster::Format::R8G8B8A8_UNORM, threads) {}
 };
 
 /// A full-screen quad per layer, nearer layers drawn last so that every pixel is shaded.

@@ -14,6 +14,7 @@
 #include <glm/vec4.hpp>
 
 #include "allocation_counter.hpp"
+#include "bench_targets.hpp"
 #include "pipeline/pipeline.hpp"
 #include "pipeline/texture.hpp"
 #include "scene/assets.hpp"
@@ -37,19 +38,9 @@ pipeline::Texture2D texture_of(const scene::Image8& image) {
     return t;
 }
 
-struct Frame {
-    raster::Surface colour{width, height, raster::Format::R32G32B32A32_FLOAT};
-    raster::Surface depth{width, height, raster::Format::D32_FLOAT};
-    pipeline::RenderTargets targets;
-    pipeline::PipelineState state;
-    pipeline::Renderer renderer;
+struct Frame : bench::BenchTargets {
     scene::Mesh quad = scene::fullscreen_quad(width, height);
-    explicit Frame(int threads) : renderer({threads}) {
-        targets.color[0] = &colour;
-        targets.depth = &depth;
-        state.viewport = pipeline::full_viewport(width, height);
-        state.rasterizer.cull = raster::CullMode::None;
-    }
+    explicit Frame(int threads) : BenchTargets(width, height, raster::Format::R32G32B32A32_FLOAT, threads) {}
     template <class Shader>
     pipeline::DrawStats draw(const Shader& shader) {
         depth.clear(glm::vec4(1.0f));
