@@ -39,6 +39,23 @@ struct Coverage {
     }
 };
 
+/// A colour target cleared to 0 and a depth buffer cleared to 1, bound together, with a
+/// full-target viewport and D3D11's default state otherwise.
+struct DrawTargets {
+    raster::Surface colour, depth;
+    pipeline::RenderTargets targets;
+    pipeline::PipelineState state;
+
+    DrawTargets(int width, int height, raster::Format format = raster::Format::R8G8B8A8_UNORM)
+        : colour(width, height, format), depth(width, height, raster::Format::D32_FLOAT) {
+        colour.clear(glm::vec4(0.0f));
+        depth.clear(glm::vec4(1.0f));
+        targets.color[0] = &colour;
+        targets.depth = &depth;
+        state.viewport = pipeline::full_viewport(width, height);
+    }
+};
+
 inline pipeline::PipelineState counting_state(int width, int height, pipeline::Topology topology) {
     pipeline::PipelineState state;
     state.topology.kind = topology;

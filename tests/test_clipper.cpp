@@ -30,16 +30,12 @@ struct CheckShader {
 };
 
 std::vector<Attr> draw(const std::vector<Attr>& tri, pipeline::DrawStats* stats = nullptr) {
-    raster::Surface target(64, 64, raster::Format::R8G8B8A8_UNORM);
-    pipeline::RenderTargets targets;
-    targets.color[0] = &target;
-    pipeline::PipelineState state;
-    state.viewport = pipeline::full_viewport(64, 64);
-    state.rasterizer.cull = raster::CullMode::None;
-    state.depth.enable = false;
+    test::DrawTargets t(64, 64);
+    t.state.rasterizer.cull = raster::CullMode::None;
+    t.state.depth.enable = false;
     std::vector<Attr> samples;
     pipeline::Renderer renderer({1});  // the recording shader appends to one vector
-    const auto s = renderer.draw(CheckShader{&samples}, std::span<const Attr>(tri), state, targets);
+    const auto s = renderer.draw(CheckShader{&samples}, std::span<const Attr>(tri), t.state, t.targets);
     if (stats) *stats = s;
     return samples;
 }

@@ -7,6 +7,7 @@
 #include <glm/vec2.hpp>
 
 #include "pipeline/pipeline.hpp"
+#include "raster_harness.hpp"
 
 using namespace tessera;
 
@@ -45,16 +46,12 @@ TEST_CASE("attributes are perspective-correct and depth is linear in screen spac
     const std::vector<Varying> tri{{clip_at(0, 0, 0.1f, 1.0f), 10.0f, {1.0f, 0.0f}},
                                    {clip_at(100, 0, 0.5f, 2.0f), 20.0f, {0.0f, 1.0f}},
                                    {clip_at(0, 100, 0.9f, 4.0f), 40.0f, {0.0f, 0.0f}}};
-    raster::Surface target(100, 100, raster::Format::R8G8B8A8_UNORM);
-    pipeline::RenderTargets targets;
-    targets.color[0] = &target;
-    pipeline::PipelineState state;
-    state.viewport = pipeline::full_viewport(100, 100);
-    state.rasterizer.cull = raster::CullMode::None;
-    state.depth.enable = false;
+    test::DrawTargets t(100, 100);
+    t.state.rasterizer.cull = raster::CullMode::None;
+    t.state.depth.enable = false;
     std::vector<Captured> got;
     pipeline::Renderer renderer({1});  // the recording shader appends to one vector
-    renderer.draw(CaptureShader{&got}, std::span<const Varying>(tri), state, targets);
+    renderer.draw(CaptureShader{&got}, std::span<const Varying>(tri), t.state, t.targets);
 
     const Captured* p = nullptr;
     for (const auto& c : got)
@@ -88,15 +85,11 @@ TEST_CASE("the pixel stage sees derivatives across its quad", "[interpolation]")
     const std::vector<Varying> tri{{clip_at(0, 0, 0.5f, 1.0f), 0.0f, {}},
                                    {clip_at(100, 0, 0.5f, 1.0f), 200.0f, {}},
                                    {clip_at(0, 100, 0.5f, 1.0f), 300.0f, {}}};
-    raster::Surface target(100, 100, raster::Format::R8G8B8A8_UNORM);
-    pipeline::RenderTargets targets;
-    targets.color[0] = &target;
-    pipeline::PipelineState state;
-    state.viewport = pipeline::full_viewport(100, 100);
-    state.rasterizer.cull = raster::CullMode::None;
+    test::DrawTargets t(100, 100);
+    t.state.rasterizer.cull = raster::CullMode::None;
     std::vector<glm::vec2> d;
     pipeline::Renderer renderer({1});  // the recording shader appends to one vector
-    renderer.draw(DerivativeShader{&d}, std::span<const Varying>(tri), state, targets);
+    renderer.draw(DerivativeShader{&d}, std::span<const Varying>(tri), t.state, t.targets);
     REQUIRE(d.size() == 1);
     CHECK(d[0].x == Approx(2.0f).epsilon(1e-4));
     CHECK(d[0].y == Approx(3.0f).epsilon(1e-4));

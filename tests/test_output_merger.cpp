@@ -40,22 +40,15 @@ TEST_CASE("depth test with each comparison function", "[output-merger]") {
         {Comparison::NotEqual, 0.7f, true},   {Comparison::NotEqual, 0.5f, false}, {Comparison::GreaterEqual, 0.5f, true},
         {Comparison::GreaterEqual, 0.3f, false}, {Comparison::Always, 0.9f, true}};
     for (const Case& c : cases) {
-        raster::Surface colour(8, 8, raster::Format::R8G8B8A8_UNORM), depth(8, 8, raster::Format::D32_FLOAT);
-        colour.clear(glm::vec4(0.0f));
-        depth.clear(glm::vec4(1.0f));
-        pipeline::RenderTargets targets;
-        targets.color[0] = &colour;
-        targets.depth = &depth;
-        pipeline::PipelineState state;
-        state.viewport = pipeline::full_viewport(8, 8);
+        test::DrawTargets t(8, 8);
         pipeline::Renderer renderer;
         const auto first = fullscreen(0.5f), second = fullscreen(c.second);
-        renderer.draw(FlatShader{{1, 0, 0, 1}}, std::span<const test::PositionVertex>(first), state, targets);
-        state.depth.func = c.func;
-        renderer.draw(FlatShader{{0, 1, 0, 1}}, std::span<const test::PositionVertex>(second), state, targets);
+        renderer.draw(FlatShader{{1, 0, 0, 1}}, std::span<const test::PositionVertex>(first), t.state, t.targets);
+        t.state.depth.func = c.func;
+        renderer.draw(FlatShader{{0, 1, 0, 1}}, std::span<const test::PositionVertex>(second), t.state, t.targets);
         INFO("func " << int(c.func) << " second depth " << c.second);
-        CHECK(colour.load(3, 4) == (c.passes ? glm::vec4(0, 1, 0, 1) : glm::vec4(1, 0, 0, 1)));
-        CHECK(depth.load_depth(3, 4) == (c.passes ? c.second : 0.5f));
+        CHECK(t.colour.load(3, 4) == (c.passes ? glm::vec4(0, 1, 0, 1) : glm::vec4(1, 0, 0, 1)));
+        CHECK(t.depth.load_depth(3, 4) == (c.passes ? c.second : 0.5f));
     }
 }
 
@@ -191,21 +184,14 @@ TEST_CASE("discard keeps colour and depth untouched", "[output-merger]") {
             return glm::vec4(1.0f);
         }
     };
-    raster::Surface colour(4, 4, raster::Format::R8G8B8A8_UNORM), depth(4, 4, raster::Format::D32_FLOAT);
-    colour.clear(glm::vec4(0.0f));
-    depth.clear(glm::vec4(1.0f));
-    pipeline::RenderTargets targets;
-    targets.color[0] = &colour;
-    targets.depth = &depth;
-    pipeline::PipelineState state;
-    state.viewport = pipeline::full_viewport(4, 4);
+    test::DrawTargets t(4, 4);
     pipeline::Renderer renderer;
     const auto quad = fullscreen(0.5f);
-    renderer.draw(Discarding{}, std::span<const test::PositionVertex>(quad), state, targets);
-    CHECK(colour.load(0, 0) == glm::vec4(0.0f));
-    CHECK(depth.load_depth(0, 0) == 1.0f);
-    CHECK(colour.load(1, 0) == glm::vec4(1.0f));
-    CHECK(depth.load_depth(1, 0) == 0.5f);
+    renderer.draw(Discarding{}, std::span<const test::PositionVertex>(quad), t.state, t.targets);
+    CHECK(t.colour.load(0, 0) == glm::vec4(0.0f));
+    CHECK(t.depth.load_depth(0, 0) == 1.0f);
+    CHECK(t.colour.load(1, 0) == glm::vec4(1.0f));
+    CHECK(t.depth.load_depth(1, 0) == 0.5f);
 }
 
 TEST_CASE("wireframe draws a triangle's edges as aliased lines", "[output-merger]") {
