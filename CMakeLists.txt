@@ -74,3 +74,19 @@ if(TESSERA_BENCH)
     add_subdirectory(bench)
   endif()
 endif()
+
+# The viewer (`tessera view`): an SDL2 window and a Dear ImGui panel. Debian ships ImGui's core
+# as libimgui.a and its SDL platform backend as source, compiled here into the executable; the
+# tests take the ImGui renderer (apps/imgui_renderer.cpp) to test it without a window.
+find_package(SDL2 CONFIG REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+set(TESSERA_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends CACHE PATH
+    "Where Debian's libimgui-dev keeps the backend sources (imgui_impl_sdl.cpp)")
+find_path(TESSERA_IMGUI_BACKEND_INCLUDE imgui_impl_sdl.h PATH_SUFFIXES imgui/backends REQUIRED)
+target_sources(tessera PRIVATE ${TESSERA_IMGUI_BACKENDS}/imgui_impl_sdl.cpp)
+target_include_directories(tessera PRIVATE ${TESSERA_IMGUI_BACKEND_INCLUDE})
+target_link_libraries(tessera PRIVATE SDL2::SDL2 PkgConfig::IMGUI)
+if(TARGET tessera_tests)
+  target_sources(tessera_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/imgui_renderer.cpp)
+  target_link_libraries(tessera_tests PRIVATE PkgConfig::IMGUI)
+endif()

@@ -7,6 +7,7 @@
 
 #include "apps/assets_command.hpp"
 #include "apps/commands.hpp"
+#include "apps/view_command.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"Tessera: a CPU re-implementation of the Direct3D 11 pipeline"};
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
     tessera::apps::add_rasterize_command(app);
     tessera::apps::add_tessellate_command(app);
     tessera::apps::add_assets_command(app);
+    tessera::apps::add_view_command(app);
     try {
         // CLI11 would only say that a subcommand is required.
         const auto known = [&](const std::string& name) {
