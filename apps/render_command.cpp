@@ -1,48 +1,220 @@
+// `tessera render`: the snowfield's frame (scene/frame.hpp) to PNG, one frame or a camera path.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
 #include "raster/surface.hpp"
+#include "scene/camera_path.hpp"
+#include "scene/frame.hpp"
 #include "scene/png_io.hpp"
 #include "scene/surface_image.hpp"
-#include "scene/frame.hpp"
 
 namespace tessera::apps {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Reads {"poses": [{"t": 0, "camera": [x, y, z, yaw_deg, pitch_deg]}, ...]}. Throws
+/// std::runtime_error naming the file (and the pose) for anything else.
+scene::CameraPath load_camera_path(const std::filesystem::path& file) {
+    const std::string name = "camera path " + file.string();
+    std::ifstream in(file);
+    if (!in) throw std::runtime_error(name + ": cannot be opened for reading");
+    nlohmann::json json;
+    try {
+        in >> json;
+    } catch (const nlohmann::json::exception& e) {
+        throw std::runtime_error(name + ": not valid JSON: " + e.what());
+    }
+    if (!json.is_object() || !json.contains("poses") || !json["poses"].is_array())
+        throw std::runtime_error(name + ": expected an object {\"poses\": [{\"t\": 0, \"camera\": [x,y,z,yaw,pitch]}, ...]}");
+    std::vector<scene::CameraKey> keys;
+    const auto& poses = json["poses"];
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+        const auto& p = poses[i];
+        const std::string which = name + ": pose " + std::to_string(i);
+        if (!p.is_object() || !p.contains("t") || !p["t"].is_number())
+            throw std::runtime_error(which + " needs a number \"t\" (seconds)");
+        if (!p.contains("camera") || !p["camera"].is_array() || p["camera"].size() != 5)
+            throw std::runtime_error(which + " needs \"camera\": [x, y, z, yaw_deg, pitch_deg]");
+        float v[5];
+        for (std::size_t k = 0; k < 5; ++k) {
+            if (!p["camera"][k].is_number()) throw std::runtime_error(which + ": camera value " + std::to_string(k) + " is not a number");
+            v[k] = p["camera"][k].get<float>();
+        }
+        keys.push_back({p["t"].get<float>(), {v[0], v[1], v[2]}, v[3], v[4]});
+    }
+    try {
+        return scene::CameraPath(std::move(keys));
+    } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(file.string() + ": " + e.what());
+    }
+}
+
+/// frame.png -> frame_0007.png; the number has at least 4 digits.
+std::filesystem::path numbered(const std::filesystem::path& out, int index, int count) {
+    const int digits = std::max(4, int(std::to_string(std::max(count - 1, 0)).size()));
+    std::string number = std::to_string(index);
+    number.insert(0, std::size_t(std::max(0, digits - int(number.size()))), '0');
+    const std::string extension = out.has_extension() ? out.extension().string() : std::string(".png");
+    std::filesystem::path result = out;
+    result.replace_filename(out.stem().string() + "_" + number + extension);
+    return result;
+}
+
+/// Fails before any rendering when the output's folder does not exist.
+void check_output(const std::filesystem::path& out) {
+    const std::filesystem::path dir = out.parent_path();
+    std::error_code error;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, error))
+        throw std::runtime_error("cannot write " + out.string() + ": the folder " + dir.string() + " does not exist");
+}
+
+/// The per-pass table of --stats.
+void print_stats(std::ostream& os, const scene::FrameStats& stats, int frames) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%-16s %10s %9s %9s %12s %14s\n", "pass", "ms", "patches", "culled",
+                  "primitives", "pixels shaded");
+    os << line;
+    for (const scene::PassStats& p : stats.passes) {
+        std::snprintf(line, sizeof line, "%-16s %10.2f %9llu %9llu %12llu %14llu\n", p.name.c_str(), p.milliseconds,
+                      (unsigned long long)p.patches_drawn(), (unsigned long long)p.draws.patches_culled,
+                      (unsigned long long)p.draws.rasterized, (unsigned long long)p.draws.pixels_shaded);
+        os << line;
+    }
+    const pipeline::DrawStats t = stats.total();
+    std::uint64_t patches = 0;
+    for (const scene::PassStats& p : stats.passes) patches += p.patches_drawn();
+    std::snprintf(line, sizeof line, "%-16s %10.2f %9llu %9llu %12llu %14llu\n", "total", stats.total_milliseconds(),
+                  (unsigned long long)patches, (unsigned long long)t.patches_culled, (unsigned long long)t.rasterized,
+                  (unsigned long long)t.pixels_shaded);
+    os << line;
+    if (frames > 1) os << "(ms: mean over " << frames << " frames; counts: the last frame)\n";
+    os << "patches: terrain patches drawn / culled by the frustum test; primitives: triangles, lines and "
+          "points rasterized; ms per pass, wall clock\n";
+}
+
+void progress(int done, int total, double elapsed_s) {
+    constexpr int bar = 30;
+    const int filled = total > 0 ? done * bar / total : bar;
+    const double left = done > 0 ? elapsed_s / done * (total - done) : 0.0;
+    std::string text = "\r[" + std::string(std::size_t(filled), '#') + std::string(std::size_t(bar - filled), '.') + "] ";
+    char tail[96];
+    std::snprintf(tail, sizeof tail, "%d/%d frames, %.1f s elapsed, %.1f s left", done, total, elapsed_s, left);
+    std::cerr << text << tail << (done == total ? "\n" : "") << std::flush;
+}
+
+}  // namespace
 
 void add_render_command(CLI::App& app) {
     struct Options {
         int width = 1280, height = 720;
-        std::string out = "frame.png";
+        std::string camera = "0,6,-10,0,-15";
+        float time = 0.0f;
         int threads = 0;
-        bool wireframe = false, stats = false;
+        bool no_dof = false, wireframe = false, pcf = false, no_shadows = false, stats = false;
+        std::string assets;
+        std::string out = "frame.png";
+        int frames = 1;
+        std::string path;
     };
     auto options = std::make_shared<Options>();
-    CLI::App* render = app.add_subcommand("render", "Render one frame to a PNG file");
+    CLI::App* render = app.add_subcommand(
+        "render", "Render the snowfield (SCENE.md's canonical frame by default) to a PNG file, or a camera path to "
+                  "numbered PNG files");
     const auto size = CLI::Range(1, raster::max_surface_dimension);
-    render->add_option("--width", options->width, "Frame width in pixels")->check(size)->capture_default_str();
-    render->add_option("--height", options->height, "Frame height in pixels")->check(size)->capture_default_str();
-    render->add_option("--out", options->out, "Output PNG file")->capture_default_str();
-    render->add_option("--threads", options->threads, "Worker threads (default: all cores)")
+    render->add_option("--width", options->width, "Frame width in pixels (1..16384)")->check(size)->capture_default_str();
+    render->add_option("--height", options->height, "Frame height in pixels (1..16384)")->check(size)->capture_default_str();
+    render->add_option("--camera", options->camera, "Camera pose x,y,z,yaw_deg,pitch_deg (pitch within +-89)")
+        ->capture_default_str();
+    render->add_option("--time", options->time, "Snow time in seconds (finite)")->capture_default_str();
+    render->add_option("--threads", options->threads, "Worker threads, 1..256 (default: all cores)")
         ->check(CLI::Range(1, 256));
-    render->add_flag("--wireframe", options->wireframe, "Draw triangles as lines");
-    render->add_flag("--stats", options->stats, "Print draw statistics to stderr");
+    render->add_flag("--no-dof", options->no_dof, "No depth of field: skips the depth and blur passes");
+    render->add_flag("--wireframe", options->wireframe, "Draw the terrain's triangles as lines");
+    render->add_flag("--pcf", options->pcf, "2 x 2 percentage-closer filtering of the shadow map");
+    render->add_flag("--no-shadows", options->no_shadows, "No shadow pass: everything lit");
+    render->add_option("--assets", options->assets,
+                       "Folder with heightmap.png, normalmap.png, terrain.png, snowflake.png (default: the source "
+                       "tree's assets/)");
+    render->add_option("--out", options->out, "Output PNG file; with --frames, numbered: NAME_0000.png ...")
+        ->capture_default_str();
+    render->add_flag("--stats", options->stats, "Print per-pass time, patches, primitives and pixels to stdout");
+    CLI::Option* frames = render->add_option("--frames", options->frames, "Frames along the camera path (1..1000000)")
+                              ->check(CLI::Range(1, 1000000));
+    CLI::Option* path = render->add_option(
+        "--path", options->path, "Camera path JSON: {\"poses\": [{\"t\": 0, \"camera\": [x,y,z,yaw,pitch]}, ...]}");
+    frames->needs(path);
+    path->needs(frames);
+
     render->callback([options] {
         scene::FrameSettings settings;
         settings.width = options->width;
         settings.height = options->height;
+        settings.camera = scene::camera_from_pose(options->camera);
+        if (!std::isfinite(options->time))
+            throw std::invalid_argument("--time " + std::to_string(options->time) + " is not finite");
+        settings.time = options->time;
+        settings.depth_of_field = !options->no_dof;
         settings.wireframe = options->wireframe;
-        scene::FrameRenderer renderer(options->threads);
-        scene::FrameStats frame_stats;
-        const raster::Surface& frame = renderer.render(settings, &frame_stats);
-        scene::save_png(options->out, scene::to_image(frame));
-        if (options->stats) {
-            const pipeline::DrawStats stats = frame_stats.total();
-            std::cerr << "vertices shaded " << stats.vertices_shaded << ", primitives " << stats.primitives
-                      << ", clipped away " << stats.clipped_away << ", culled " << stats.culled << ", rasterized "
-                      << stats.rasterized << ", pixels shaded " << stats.pixels_shaded << "\n";
+        settings.pcf = options->pcf;
+        settings.shadows = !options->no_shadows;
+        settings.validate();
+        const std::filesystem::path out = options->out;
+        check_output(out);
+        std::optional<scene::CameraPath> camera_path;
+        if (!options->path.empty()) camera_path = load_camera_path(options->path);
+        if (!options->assets.empty()) {
+            std::error_code error;
+            if (!std::filesystem::is_directory(options->assets, error))
+                throw std::runtime_error("--assets " + options->assets + ": not a readable folder");
         }
+
+        scene::FrameRenderer renderer(options->threads, options->assets);
+        scene::FrameStats frame_stats, sums;
+        if (!camera_path) {
+            const raster::Surface& frame = renderer.render(settings, &frame_stats);
+            scene::save_png(out, scene::to_image(frame));
+            if (options->stats) print_stats(std::cout, frame_stats, 1);
+            return;
+        }
+        const int count = options->frames;
+        const Clock::time_point start = Clock::now();
+        progress(0, count, 0.0);
+        for (int i = 0; i < count; ++i) {
+            const float t = camera_path->frame_time(i, count);
+            settings.camera = camera_path->at(t);
+            settings.time = options->time + t;
+            const raster::Surface& frame = renderer.render(settings, &frame_stats);
+            scene::save_png(numbered(out, i, count), scene::to_image(frame));
+            if (i == 0) sums = frame_stats;
+            else
+                for (std::size_t p = 0; p < sums.passes.size() && p < frame_stats.passes.size(); ++p)
+                    sums.passes[p].milliseconds += frame_stats.passes[p].milliseconds;
+            progress(i + 1, count, std::chrono::duration<double>(Clock::now() - start).count());
+        }
+        if (options->stats) {
+            for (std::size_t p = 0; p < sums.passes.size() && p < frame_stats.passes.size(); ++p)
+                frame_stats.passes[p].milliseconds = sums.passes[p].milliseconds / count;
+            print_stats(std::cout, frame_stats, count);
+        }
+        std::cerr << "wrote " << numbered(out, 0, count).string() << " .. " << numbered(out, count - 1, count).string()
+                  << "\n";
     });
 }
 

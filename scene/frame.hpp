@@ -1,14 +1,38 @@
-// The frame: the ordered passes of SCENE.md, each named and timed. What `tessera render` and
-// `tessera view` draw.
+// The frame: the six passes of SCENE.md in order, each named and timed. What `tessera render`
+// and `tessera view` draw.
+//
+//   1 "shadow"          terrain (DepthShader, light 0's matrices, tessellation factors from the
+//                       viewer's camera, culled against the light's frustum) and the sphere and
+//                       cube (DepthBlurShader) into the 2048 x 2048 D32 shadow map
+//   2 "depth"           terrain (DepthShader), objects (DepthBlurShader), snow billboards
+//                       (GeometryDepthShader, alpha-clipped): z / w into an R32_FLOAT texture
+//                       cleared to 1.0, depth-tested against a D32 buffer
+//   3 "scene"           terrain (TessellationQuadShader: normal map, light 0, shadows), sphere
+//                       (LightShader, both lights, specular), cube (ShadowShader), snow
+//                       (GeometryShader) into an RGBA32F texture cleared to SCENE.md's colour
+//   4 "horizontal blur" HorizontalBlurShader on the full-screen quad, into a second RGBA32F
+//   5 "vertical blur"   VerticalBlurShader, into a third
+//   6 "back buffer"     TextureShader on the full-screen quad into the R8G8B8A8_UNORM back buffer
+//
+// Depth of field off skips 2, 4 and 5 (pass 6 then shows the scene texture); shadows off skips
+// 1 (nothing bound as the shadow map: everything lit). Skipped passes are not listed in the
+// stats. Back faces are culled for the terrain and the objects in every pass, nothing for the
+// snow and the quad. Wireframe draws the terrain's triangles as lines in the scene pass only.
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 #include "pipeline/pipeline.hpp"
+#include "pipeline/texture.hpp"
 #include "raster/surface.hpp"
+#include "scene/assets.hpp"
 #include "scene/camera.hpp"
+#include "scene/meshes.hpp"
 
 namespace tessera::scene {
 
@@ -25,35 +49,86 @@ struct FrameSettings {
     float tessellation_distance = 10.0f;
     float near_factor = 16.0f;    ///< tessellation factor closer than the distance
     float far_factor = 2.0f;
+
+    /// Throws std::invalid_argument naming the bad value: a width or height outside
+    /// 1 .. raster::max_surface_dimension, a non-finite time, a negative or NaN tessellation
+    /// distance, a factor outside [1, 64].
+    void validate() const;
 };
 
 struct PassStats {
     std::string name;
     double milliseconds = 0.0;
-    pipeline::DrawStats draws;
+    pipeline::DrawStats draws;      ///< the sum of the pass's draws
+    std::uint64_t patches = 0;      ///< terrain patches submitted (draws.patches_culled of them culled)
+
+    std::uint64_t patches_drawn() const { return patches - draws.patches_culled; }
 };
 
 struct FrameStats {
-    std::vector<PassStats> passes;
+    std::vector<PassStats> passes;  ///< in order; reuse one FrameStats to render without allocating
     double total_milliseconds() const;
     pipeline::DrawStats total() const;
+    /// The pass of that name, or nullptr.
+    const PassStats* find(const std::string& name) const;
 };
 
-/// Renders frames; keeps its render targets and the renderer's arenas between frames.
+/// Renders frames; keeps its textures, render targets and the renderer's arenas between frames,
+/// so that a steady state (same size, same settings) allocates nothing.
 class FrameRenderer {
 public:
-    /// threads: the renderer's worker count (0: the hardware's concurrency).
-    explicit FrameRenderer(int threads = 0);
+    /// threads: the renderer's worker count (0: the hardware's concurrency). assets_dir: the
+    /// four PNGs to load (load_assets: errors name the file); empty means default_assets().
+    explicit FrameRenderer(int threads = 0, const std::filesystem::path& assets_dir = {});
+    /// With assets already in memory.
+    FrameRenderer(int threads, const Assets& assets);
 
     /// Renders one frame and returns the back buffer (R8G8B8A8_UNORM, width x height). Throws
     /// std::invalid_argument naming a bad setting before any work starts.
     const raster::Surface& render(const FrameSettings& settings, FrameStats* stats = nullptr);
 
+    /// The renderer of the frame-sized passes (the shadow map has its own, so that each keeps
+    /// its tile bins and arenas at their steady size).
     pipeline::Renderer& renderer() { return renderer_; }
 
+    // The intermediate targets of the last frame, for tests and debugging views.
+    const raster::Surface& shadow_map() const { return shadow_map_; }        ///< D32, 2048 x 2048
+    const raster::Surface& depth_texture() const { return depth_texture_; }  ///< R32F z / w, pass 2
+    const raster::Surface& scene_texture() const { return scene_texture_; }  ///< RGBA32F, pass 3
+    const raster::Surface& back_buffer() const { return back_buffer_; }
+
+    glm::vec3 sphere_centre() const { return sphere_centre_; }
+    glm::vec3 cube_centre() const { return cube_centre_; }
+
 private:
-    pipeline::Renderer renderer_;
-    raster::Surface back_buffer_;
+    void resize(int width, int height);
+    void update_snow(float time);
+
+    pipeline::Renderer renderer_, shadow_renderer_;
+    pipeline::Texture2D heightmap_, normal_map_, terrain_texture_, snowflake_, white_;
+    Mesh terrain_, sphere_, cube_, quad_;
+    glm::vec3 sphere_centre_{0.0f}, cube_centre_{0.0f};
+
+    /// The snow's time-0 state: x and z, and y0 in double, as snow_points() computes them.
+    struct SnowSeed {
+        float x, z;
+        double y0;
+    };
+    std::vector<SnowSeed> snow_seeds_;
+    std::vector<MeshVertex> snow_;  ///< the points at snow_time_
+    float snow_time_ = 0.0f;
+    bool snow_valid_ = false;
+
+    int width_ = 0, height_ = 0;
+    raster::Surface shadow_map_, depth_buffer_, depth_texture_, scene_texture_, blur_h_, blur_v_, back_buffer_;
 };
+
+/// The assets an empty assets directory means: the committed assets/ PNGs of the source tree
+/// this was built from (its path is compiled in), loaded with load_assets; where that folder is
+/// gone (the binary moved to another machine), generate_assets(), which the test "the committed
+/// assets/ PNGs are what generate_assets() makes" keeps byte-identical to them.
+Assets default_assets();
+/// The compiled-in source tree's assets/ folder (it may not exist at run time).
+std::filesystem::path source_assets_dir();
 
 }  // namespace tessera::scene
