@@ -290,3 +290,23 @@ TEST_CASE("aliased lines follow the diamond-exit rule", "[raster]") {
         CHECK(c.total() == 5 + 6);
     }
 }
+
+TEST_CASE("the viewport maps NDC onto its own rectangle and clips to it", "[raster]") {
+    // TopLeftX 2, TopLeftY 3, 4 x 5 pixels inside a 10 x 10 target: a quad covering all of NDC
+    // (and beyond it, so that the viewport, not the primitive, bounds the pixels) covers exactly
+    // columns 2 .. 5 and rows 3 .. 7.
+    auto state = test::counting_state(10, 10, pipeline::Topology::TriangleList);
+    state.viewport = {2.0f, 3.0f, 4.0f, 5.0f, 0.0f, 1.0f};
+    const std::vector<glm::vec4> quad{{-1.5f, -1.5f, 0.5f, 1.0f}, {-1.5f, 1.5f, 0.5f, 1.0f}, {1.5f, 1.5f, 0.5f, 1.0f},
+                                      {-1.5f, -1.5f, 0.5f, 1.0f}, {1.5f, 1.5f, 0.5f, 1.0f}, {1.5f, -1.5f, 0.5f, 1.0f}};
+    const Coverage c = test::cover_clip(10, 10, quad, state);
+    for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 10; ++x) CHECK(c.at(x, y) == ((x >= 2 && x < 6 && y >= 3 && y < 8) ? 1 : 0));
+    // NDC (0, 0) lands on the viewport's centre (4, 5.5): a point's square there,
+    // [3.5, 4.5) x [5, 6), holds exactly the centre (3.5, 5.5) of pixel (3, 5).
+    state.topology.kind = pipeline::Topology::PointList;
+    const std::vector<glm::vec4> centre{{0.0f, 0.0f, 0.5f, 1.0f}};
+    const Coverage p = test::cover_clip(10, 10, centre, state);
+    CHECK(p.total() == 1);
+    CHECK(p.at(3, 5) == 1);
+}
