@@ -202,6 +202,12 @@ void FrameRenderer::update_snow(float time) {
     snow_valid_ = true;
 }
 
+std::span<const MeshVertex> FrameRenderer::snow_at(float time) {
+    if (!std::isfinite(time)) throw std::invalid_argument(describe_float("the snow time", time, "must be finite"));
+    update_snow(time);
+    return snow_;
+}
+
 void FrameRenderer::resize(int width, int height) {
     if (width == width_ && height == height_) return;
     depth_buffer_ = raster::Surface(width, height, raster::Format::D32_FLOAT);

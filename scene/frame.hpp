@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,10 @@ public:
     const raster::Surface& depth_texture() const { return depth_texture_; }  ///< R32F z / w, pass 2
     const raster::Surface& scene_texture() const { return scene_texture_; }  ///< RGBA32F, pass 3
     const raster::Surface& back_buffer() const { return back_buffer_; }
+
+    /// The snow points a frame at `time` draws (recomputed in place when the time changes;
+    /// equal to snow_mesh(time).vertices). Throws std::invalid_argument for a non-finite time.
+    std::span<const MeshVertex> snow_at(float time);
 
     glm::vec3 sphere_centre() const { return sphere_centre_; }
     glm::vec3 cube_centre() const { return cube_centre_; }

@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -342,6 +343,23 @@ TEST_CASE("the objects stand on the terrain where SCENE.md puts them", "[frame]"
     CHECK(cube.z == 4.0f);
     CHECK(cube.y == Approx(scene::terrain_height(heightmap(), -3.0f, 4.0f) + 1.0f));
     CHECK(scene::terrain_height(heightmap(), 3.0f, 3.0f) > 0.5f);  // not the flat plane
+}
+
+TEST_CASE("the frame's snow is snow_mesh(time), recomputed in place", "[frame]") {
+    scene::FrameRenderer& f = frames(2);
+    for (const float t : {0.0f, 0.5f, 7.25f, -3.0f, 1000.1f, 0.5f}) {
+        INFO("time " << t);
+        const std::span<const scene::MeshVertex> snow = f.snow_at(t);
+        const scene::Mesh expected = scene::snow_mesh(t);
+        REQUIRE(snow.size() == expected.vertices.size());
+        bool same = true;
+        for (std::size_t i = 0; i < snow.size() && same; ++i) {
+            same = snow[i].position == expected.vertices[i].position && snow[i].tex == expected.vertices[i].tex &&
+                   snow[i].normal == expected.vertices[i].normal;
+        }
+        CHECK(same);
+    }
+    CHECK_THROWS_WITH(f.snow_at(INFINITY), Contains("time"));
 }
 
 // --- Properties that hold whatever the references --------------------------------------------
