@@ -49,6 +49,14 @@
 // Arithmetic is float32 throughout. The spec's fixed-point steps ask for "at least" 16.8 texel
 // coordinates and 8.8 LODs, so float32 (finer) conforms; NaN coordinates become 0, as the
 // spec's float-to-fixed conversion does. Anisotropic filtering is not provided.
+//
+// Implementation: the LOD is computed inline here; the filtering is in texture.cpp, in kernels
+// built per format and address-mode pair (both axes Wrap, both Clamp, or any other pair read
+// from the sampler at run time), chosen by one table look-up per call. A kernel range-reduces
+// the coordinates once for both levels of a trilinear sample, computes both levels' texel
+// coordinates and weights in one 4-lane SIMD pass and converts UNORM8 texels four channels at a
+// time; the arithmetic is the spec's in a fixed order, so the results are the same bits as the
+// straightforward per-texel evaluation (NaN results aside: D3D11 leaves their sign open).
 #pragma once
 
 #include <cmath>
@@ -194,193 +202,13 @@ namespace detail {
 
 using raster::Format;
 
-inline float saturate01(float x) noexcept { return x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f; }
-
 /// D3D11 min and max (spec 3.1): a NaN operand gives the other operand.
 inline float d3d_min(float a, float b) noexcept { return (a < b || b != b) ? a : b; }
 inline float d3d_max(float a, float b) noexcept { return (a > b || b != b) ? a : b; }
 
-/// One in-range texel of a surface of format F, as Surface::load would give it, without the
-/// per-texel format switch and out-of-line calls.
-template <Format F>
-inline glm::vec4 fetch(const std::byte* base, int width, int x, int y) noexcept {
-    const std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
-    if constexpr (F == Format::R8_UNORM) {
-        return {raster::unorm8_to_float(std::uint8_t(base[i])), 0.0f, 0.0f, 1.0f};
-    } else if constexpr (F == Format::R8G8B8A8_UNORM) {
-        const std::byte* p = base + i * 4;
-        return {raster::unorm8_to_float(std::uint8_t(p[0])), raster::unorm8_to_float(std::uint8_t(p[1])),
-                raster::unorm8_to_float(std::uint8_t(p[2])), raster::unorm8_to_float(std::uint8_t(p[3]))};
-    } else if constexpr (F == Format::R32_FLOAT || F == Format::D32_FLOAT) {
-        float v;
-        std::memcpy(&v, base + i * 4, sizeof v);
-        return {v, 0.0f, 0.0f, 1.0f};
-    } else {
-        glm::vec4 v;
-        std::memcpy(&v, base + i * 16, sizeof v);
-        return v;
-    }
-}
-
-/// The border colour as the filter sees it for format F (spec 7.18.9.1).
-template <Format F>
-inline glm::vec4 border_texel(const glm::vec4& c) noexcept {
-    if constexpr (F == Format::R8_UNORM) {
-        return {saturate01(c.x), 0.0f, 0.0f, 1.0f};
-    } else if constexpr (F == Format::R8G8B8A8_UNORM) {
-        return {saturate01(c.x), saturate01(c.y), saturate01(c.z), saturate01(c.w)};
-    } else if constexpr (F == Format::R32_FLOAT || F == Format::D32_FLOAT) {
-        return {c.x, 0.0f, 0.0f, 1.0f};
-    } else {
-        return c;
-    }
-}
-
-/// The comparison reference quantized to format F (sample_c, spec 22.4.19).
-template <Format F>
-inline float quantize_reference(float reference) noexcept {
-    if constexpr (F == Format::R8_UNORM || F == Format::R8G8B8A8_UNORM) {
-        return raster::unorm8_to_float(raster::float_to_unorm8(reference));
-    } else {
-        return reference;
-    }
-}
-
-/// Spec 7.18.6: normalized coordinate range reduction per address mode.
-inline float reduce_range(float u, TextureAddressMode mode) noexcept {
-    switch (mode) {
-    case TextureAddressMode::Wrap: return u - std::floor(u);  // [0, 1]
-    case TextureAddressMode::Mirror: {
-        const float half = u * 0.5f;
-        return (half - std::trunc(half)) * 2.0f;  // (-2, 2)
-    }
-    default: return u <= -10.0f ? -10.0f : (u >= 10.0f ? 10.0f : u);  // NaN stays NaN
-    }
-}
-
-/// Spec 3.2.4.1: float to fixed point takes NaN to 0. Values here are range-reduced, so
-/// bounded by 10 * 16384 in magnitude and safe to convert to int after floor.
-inline float nan_to_zero(float s) noexcept { return s == s ? s : 0.0f; }
-
-/// Spec 7.18.9: the address mode applied to integer texel coordinate t of an axis of n texels.
-/// Returns the texel in [0, n), or -1 for the border colour.
-inline int address_texel(int t, int n, TextureAddressMode mode) noexcept {
-    if (unsigned(t) < unsigned(n)) return t;
-    switch (mode) {
-    case TextureAddressMode::Wrap: {
-        const int r = t % n;
-        return r < 0 ? r + n : r;
-    }
-    case TextureAddressMode::Mirror: {
-        if (t < 0) t = -t - 1;
-        const bool flip = ((t / n) & 1) != 0;
-        t %= n;
-        return flip ? n - t - 1 : t;
-    }
-    case TextureAddressMode::Clamp: return t < 0 ? 0 : n - 1;
-    case TextureAddressMode::MirrorOnce:
-        if (t < 0) t = -t - 1;
-        return t < n ? t : n - 1;
-    case TextureAddressMode::Border: return -1;
-    }
-    return 0;
-}
-
-struct Identity {
-    glm::vec4 operator()(const glm::vec4& texel) const noexcept { return texel; }
-};
-
-struct CompareTexel {
-    float reference;
-    ComparisonFunc func;
-    float operator()(const glm::vec4& texel) const noexcept {
-        return raster::compare(func, reference, texel.x) ? 1.0f : 0.0f;
-    }
-};
-
-/// Point sample of one level (spec 7.18.7). Op maps a texel to what is filtered.
-template <Format F, class Op>
-inline auto point_level(const raster::Surface& s, const SamplerState& ss, glm::vec2 uv, const Op& op) noexcept {
-    const int w = s.width();
-    const int h = s.height();
-    const float su = nan_to_zero(reduce_range(uv.x, ss.address_u) * float(w));
-    const float sv = nan_to_zero(reduce_range(uv.y, ss.address_v) * float(h));
-    const int x = address_texel(int(std::floor(su)), w, ss.address_u);
-    const int y = address_texel(int(std::floor(sv)), h, ss.address_v);
-    if ((x | y) < 0) return op(border_texel<F>(ss.border_color));
-    return op(fetch<F>(s.bytes().data(), w, x, y));
-}
-
-/// Bilinear sample of one level (spec 7.18.8).
-template <Format F, class Op>
-inline auto linear_level(const raster::Surface& s, const SamplerState& ss, glm::vec2 uv, const Op& op) noexcept {
-    const int w = s.width();
-    const int h = s.height();
-    const float su = nan_to_zero(reduce_range(uv.x, ss.address_u) * float(w) - 0.5f);
-    const float sv = nan_to_zero(reduce_range(uv.y, ss.address_v) * float(h) - 0.5f);
-    const float fu = std::floor(su);
-    const float fv = std::floor(sv);
-    const int u0 = int(fu);
-    const int v0 = int(fv);
-    const float wu1 = su - fu;
-    const float wv1 = sv - fv;
-    const float wu0 = 1.0f - wu1;
-    const float wv0 = 1.0f - wv1;
-    const int x0 = address_texel(u0, w, ss.address_u);
-    const int x1 = address_texel(u0 + 1, w, ss.address_u);
-    const int y0 = address_texel(v0, h, ss.address_v);
-    const int y1 = address_texel(v0 + 1, h, ss.address_v);
-    const std::byte* base = s.bytes().data();
-    const auto tap = [&](int x, int y) {
-        return (x | y) < 0 ? op(border_texel<F>(ss.border_color)) : op(fetch<F>(base, w, x, y));
-    };
-    return tap(x0, y0) * (wu0 * wv0) + tap(x0, y1) * (wu0 * wv1) + tap(x1, y0) * (wu1 * wv0) +
-           tap(x1, y1) * (wu1 * wv1);
-}
-
-template <Format F, class Op>
-inline auto filter_level(const raster::Surface& s, const SamplerState& ss, glm::vec2 uv, bool linear,
-                         const Op& op) noexcept {
-    return linear ? linear_level<F>(s, ss, uv, op) : point_level<F>(s, ss, uv, op);
-}
-
-/// Filters at an LOD that already has bias and sampler clamps applied (spec 7.18.10).
-template <Format F, class Op>
-inline auto sample_at_lod(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv, float lod,
-                          const Op& op) noexcept {
-    const bool magnify = !(lod > 0.0f);
-    const bool linear = magnify ? filter_mag_linear(ss.filter) : filter_min_linear(ss.filter);
-    const int last = count - 1;
-    if (magnify || last == 0) return filter_level<F>(levels[0], ss, uv, linear, op);
-    if (!filter_mip_linear(ss.filter)) {
-        const float nearest = lod + 0.5f;  // > 0.5, so int() is floor()
-        const int level = nearest >= float(last) ? last : int(nearest);
-        return filter_level<F>(levels[level], ss, uv, linear, op);
-    }
-    if (lod >= float(last)) return filter_level<F>(levels[last], ss, uv, linear, op);
-    const float floor_lod = std::floor(lod);
-    const int l0 = int(floor_lod);
-    const float w1 = lod - floor_lod;
-    const auto a = filter_level<F>(levels[l0], ss, uv, linear, op);
-    if (w1 == 0.0f) return a;
-    const auto b = filter_level<F>(levels[l0 + 1], ss, uv, linear, op);
-    return a * (1.0f - w1) + b * w1;
-}
-
-/// Calls fn(std::integral_constant<Format, f>) so that the sampling code is built per format.
-template <class Fn>
-inline decltype(auto) with_format(Format f, Fn&& fn) {
-    switch (f) {
-    case Format::R8_UNORM: return fn(std::integral_constant<Format, Format::R8_UNORM>{});
-    case Format::R8G8B8A8_UNORM: return fn(std::integral_constant<Format, Format::R8G8B8A8_UNORM>{});
-    case Format::R32_FLOAT: return fn(std::integral_constant<Format, Format::R32_FLOAT>{});
-    case Format::R32G32B32A32_FLOAT: return fn(std::integral_constant<Format, Format::R32G32B32A32_FLOAT>{});
-    case Format::D32_FLOAT: return fn(std::integral_constant<Format, Format::D32_FLOAT>{});
-    }
-    return fn(std::integral_constant<Format, Format::R32G32B32A32_FLOAT>{});
-}
-
 /// Spec 7.18.11, isotropic: log2 of the larger derivative length in level-0 texels.
+/// max(sqrt(a), sqrt(b)) is sqrt(max(a, b)) (sqrt is monotonic and the squares are not
+/// negative), so one square root is taken.
 inline float lod_from_gradients(glm::vec2 ddx_uv, glm::vec2 ddy_uv, int width, int height) noexcept {
     const float sw = float(width);
     const float sh = float(height);
@@ -388,9 +216,9 @@ inline float lod_from_gradients(glm::vec2 ddx_uv, glm::vec2 ddy_uv, int width, i
     const float dxv = ddx_uv.y * sh;
     const float dyu = ddy_uv.x * sw;
     const float dyv = ddy_uv.y * sh;
-    const float length_x = std::sqrt(dxu * dxu + dxv * dxv);
-    const float length_y = std::sqrt(dyu * dyu + dyv * dyv);
-    return std::log2(d3d_max(length_x, length_y));
+    const float length2_x = dxu * dxu + dxv * dxv;
+    const float length2_y = dyu * dyu + dyv * dyv;
+    return std::log2(std::sqrt(d3d_max(length2_x, length2_y)));
 }
 
 /// Spec 7.18.11: biasedLOD = LOD + MipLODBias; max(MinLOD, min(MaxLOD, biasedLOD)).
@@ -398,25 +226,39 @@ inline float bias_and_clamp_lod(float lod, const SamplerState& ss) noexcept {
     return d3d_max(ss.min_lod, d3d_min(ss.max_lod, lod + ss.mip_lod_bias));
 }
 
+/// The sampling kernels (texture.cpp): filtering of a bound chain at an LOD that already has
+/// bias and sampler clamps applied (spec 7.18.10), built for one format and address-mode pair,
+/// of colours (Sample*) and of comparisons against a reference not yet quantized (SampleCmp*).
+struct SamplingKernels {
+    glm::vec4 (*sample)(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv,
+                        float lod) noexcept;
+    float (*compare)(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv, float reference,
+                     float lod) noexcept;
+};
+
+/// The kernels by format (raster::Format's value) and address-mode pair: both axes Wrap, both
+/// Clamp, or any other pair (the modes then read from the sampler).
+extern const SamplingKernels sampling_kernels[5][3];
+
+inline const SamplingKernels& kernels_for(Format format, const SamplerState& ss) noexcept {
+    const int pair = ss.address_u != ss.address_v                 ? 2
+                     : ss.address_u == TextureAddressMode::Wrap  ? 0
+                     : ss.address_u == TextureAddressMode::Clamp ? 1
+                                                                 : 2;
+    return sampling_kernels[unsigned(format)][pair];
+}
+
 inline glm::vec4 sample_lod(TextureView tex, const SamplerState& ss, glm::vec2 uv, float clamped_lod) noexcept {
     if (!tex.bound()) return glm::vec4(0.0f);
     const raster::Surface* levels = tex.levels().data();
-    const int count = tex.mip_levels();
-    return with_format(levels[0].format(), [&](auto format) {
-        return sample_at_lod<decltype(format)::value>(levels, count, ss, uv, clamped_lod, Identity{});
-    });
+    return kernels_for(levels[0].format(), ss).sample(levels, tex.mip_levels(), ss, uv, clamped_lod);
 }
 
 inline float sample_cmp_lod(TextureView tex, const SamplerState& ss, glm::vec2 uv, float reference,
                             float clamped_lod) noexcept {
     if (!tex.bound()) return 0.0f;
     const raster::Surface* levels = tex.levels().data();
-    const int count = tex.mip_levels();
-    return with_format(levels[0].format(), [&](auto format) {
-        constexpr Format F = decltype(format)::value;
-        const CompareTexel op{quantize_reference<F>(reference), ss.comparison_func};
-        return sample_at_lod<F>(levels, count, ss, uv, clamped_lod, op);
-    });
+    return kernels_for(levels[0].format(), ss).compare(levels, tex.mip_levels(), ss, uv, reference, clamped_lod);
 }
 
 inline glm::vec4 out_of_range_texel(Format format) noexcept {

@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "pipeline/sampler.hpp"
@@ -627,4 +629,122 @@ TEST_CASE("sampler validation names the bad value", "[texture]") {
     s.filter = Filter::Point;
     s.address_v = TextureAddressMode(9);
     CHECK_THROWS_WITH(validate(s), Catch::Contains("address_v value 9"));
+}
+
+// The sampler is built per format and address-mode pair (both axes Wrap, both Clamp, any other
+// pair from the sampler at run time): the specialised code must give the same bits as the
+// general one wherever their modes agree.
+
+TEST_CASE("every comparison function, NaN included, as raster::compare decides it", "[texture]") {
+    Surface depth(1, 1, Format::D32_FLOAT);
+    depth.store_depth(0, 0, 0.5f);
+    const TextureView v(depth);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    SamplerState s = sampler(Filter::ComparisonPoint, TextureAddressMode::Clamp, TextureAddressMode::Clamp);
+    SamplerState pcf = s;
+    pcf.filter = Filter::ComparisonLinear;
+    for (int f = 0; f <= int(ComparisonFunc::Always); ++f) {
+        s.comparison_func = pcf.comparison_func = ComparisonFunc(f);
+        for (const float reference : {0.25f, 0.5f, 0.75f, nan}) {
+            const float expected = tessera::raster::compare(ComparisonFunc(f), reference, 0.5f) ? 1.0f : 0.0f;
+            CHECK(v.SampleCmpLevelZero(s, {0.5f, 0.5f}, reference) == expected);
+            CHECK(v.SampleCmpLevelZero(pcf, {0.3f, 0.7f}, reference) == expected);  // all four taps the one texel
+        }
+    }
+    // A NaN texel: only NotEqual and Always pass.
+    depth.store_depth(0, 0, nan);
+    s.comparison_func = ComparisonFunc::NotEqual;
+    CHECK(v.SampleCmpLevelZero(s, {0.5f, 0.5f}, 0.5f) == 1.0f);
+    s.comparison_func = ComparisonFunc::LessEqual;
+    CHECK(v.SampleCmpLevelZero(s, {0.5f, 0.5f}, 0.5f) == 0.0f);
+    s.comparison_func = ComparisonFunc::GreaterEqual;
+    CHECK(v.SampleCmpLevelZero(s, {0.5f, 0.5f}, 0.5f) == 0.0f);
+}
+
+TEST_CASE("wrap at the edges of [0, 1], for large coordinates and for sizes not a power of two", "[texture]") {
+    using M = TextureAddressMode;
+    const Surface s = r32(3, 1, {1, 2, 4});
+    const float below_one = std::nextafter(1.0f, 0.0f);
+    CHECK(point_u(s, M::Wrap, 1.0f) == 1.0f);        // frac(1) = 0
+    CHECK(point_u(s, M::Wrap, below_one) == 4.0f);
+    CHECK(point_u(s, M::Wrap, -1e-9f) == 1.0f);      // -1e-9 - floor(-1e-9) rounds to 1: texel 3 wraps to 0
+    CHECK(point_u(s, M::Wrap, 3.0f + 0.5f) == 2.0f);
+    CHECK(point_u(s, M::Wrap, 16777216.0f) == 1.0f);  // 2^24 is whole: frac 0
+    CHECK(point_u(s, M::Wrap, -4194304.5f) == 2.0f);  // -(2^22 + 0.5): frac 0.5
+    CHECK(linear_u(s, M::Wrap, 0.0f) == 2.5f);        // texels 2 and 0, half each
+    CHECK(linear_u(s, M::Wrap, 1.0f) == 2.5f);
+    CHECK(linear_u(s, M::Wrap, 5.0f / 6.0f) == 4.0f);  // texel 2's centre
+    CHECK(linear_u(s, M::Wrap, -1.0f / 6.0f) == 4.0f);
+}
+
+TEST_CASE("the specialised Wrap and Clamp sampling matches the general sampling bit for bit", "[texture]") {
+    using M = TextureAddressMode;
+    // A 13 x 11 RGBA8 chain of varied bytes, and an R32 one: sizes not powers of two, odd levels.
+    Surface rgba(13, 11, Format::R8G8B8A8_UNORM);
+    Surface grey(13, 11, Format::R32_FLOAT);
+    std::uint32_t state = 1;
+    for (int y = 0; y < 11; ++y) {
+        for (int x = 0; x < 13; ++x) {
+            std::byte* p = rgba.texel_address(x, y);
+            for (int c = 0; c < 4; ++c) {
+                state = state * 1664525u + 1013904223u;
+                p[c] = std::byte(state >> 24);
+            }
+            grey.store(x, y, glm::vec4(float(state >> 8) / 16777216.0f, 0, 0, 1));
+        }
+    }
+    Texture2D colour(std::move(rgba)), depth(std::move(grey));
+    colour.generate_mips();
+    depth.generate_mips();
+    // On the v axis the second mode gives the same texels as the first for v in (0.25, 0.75) at
+    // every level (both texels of every bilinear footprint inside): the pair (first, first) takes
+    // the specialised code, (first, second) the general.
+    const std::pair<M, M> pairs[] = {{M::Wrap, M::Mirror}, {M::Clamp, M::MirrorOnce}};
+    const Filter filters[] = {Filter::Point, Filter::Linear, Filter::Trilinear, Filter::MinLinearMagPointMipLinear};
+    int compared = 0;
+    for (const auto& [mode, other] : pairs) {
+        for (const Filter filter : filters) {
+            const SamplerState special = sampler(filter, mode, mode);
+            const SamplerState general = sampler(filter, mode, other);
+            SamplerState cmp_special = special, cmp_general = general;
+            cmp_special.filter = cmp_general.filter = Filter(unsigned(filter) | 0x80u);
+            cmp_special.comparison_func = cmp_general.comparison_func = ComparisonFunc::LessEqual;
+            for (int i = 0; i < 200; ++i) {
+                state = state * 1664525u + 1013904223u;
+                const float u = float(int(state >> 8) % 8000 - 4000) / 1000.0f;  // -4 .. 4
+                const float v = 0.3f + 0.4f * float(state & 0xff) / 256.0f;
+                const float lod = float(int(state >> 16) % 500 - 100) / 100.0f;  // -1 .. 4
+                const glm::vec4 a = colour.SampleLevel(special, {u, v}, lod);
+                const glm::vec4 b = colour.SampleLevel(general, {u, v}, lod);
+                CHECK((a.x == b.x && a.y == b.y && a.z == b.z && a.w == b.w));
+                const glm::vec2 ddx{std::exp2(lod) / 13.0f, 0.0f}, ddy{0.0f, std::exp2(lod) / 11.0f};
+                CHECK(depth.Sample(special, {u, v}, ddx, ddy).x == depth.Sample(general, {u, v}, ddx, ddy).x);
+                CHECK(depth.SampleCmp(cmp_special, {u, v}, 0.5f, ddx, ddy) ==
+                      depth.SampleCmp(cmp_general, {u, v}, 0.5f, ddx, ddy));
+                ++compared;
+            }
+        }
+    }
+    CHECK(compared == 1600);
+}
+
+TEST_CASE("a trilinear RGBA8 sample is the blend of the two levels' bilinear samples", "[texture]") {
+    // Level 0 all 64, level 1 all 192 (in 8 bits), so the blend is exact to compute by hand.
+    std::vector<Surface> chain;
+    chain.emplace_back(4, 4, Format::R8G8B8A8_UNORM);
+    chain.emplace_back(2, 2, Format::R8G8B8A8_UNORM);
+    chain.emplace_back(1, 1, Format::R8G8B8A8_UNORM);
+    chain[0].clear(glm::vec4(64.0f / 255.0f));
+    chain[1].clear(glm::vec4(192.0f / 255.0f));
+    chain[2].clear(glm::vec4(1.0f));
+    const TextureView v{std::span<const Surface>(chain)};
+    const SamplerState tri = sampler(Filter::Trilinear, TextureAddressMode::Wrap, TextureAddressMode::Wrap);
+    const float l0 = tessera::raster::unorm8_to_float(64), l1 = tessera::raster::unorm8_to_float(192);
+    // LOD 0.25: bilinear weights of one texel value sum to (at most a rounding from) 1 per level.
+    const glm::vec4 c = v.SampleLevel(tri, {0.375f, 0.625f}, 0.25f);
+    CHECK(c.x == Approx(l0 * 0.75f + l1 * 0.25f).epsilon(1e-6));
+    CHECK((c.x == c.y && c.y == c.z && c.z == c.w));
+    // Through the derivatives: two texels of level 0 per pixel is LOD 1 exactly, level 1 alone.
+    const glm::vec4 d = v.Sample(tri, {0.375f, 0.625f}, {0.5f, 0.0f}, {0.0f, 0.5f});
+    CHECK(d.x == Approx(l1).epsilon(1e-6));
 }
