@@ -171,11 +171,14 @@ namespace {
 
 inline float saturate01(float x) noexcept { return x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f; }
 
-// float4 (texture.hpp) holds a texel's four channels: SSE on x86-64, NEON on ARM. Lane-wise +
-// and * (a scalar operand applies to every lane) round exactly as glm::vec4's per-channel
-// arithmetic, so filtering in float4 gives the same bits. int4 holds texel coordinates and
-// lane masks (comparisons give all ones or all zeros per lane).
+/// A texel's four channels in one SIMD register (a GCC and Clang vector extension: SSE on
+/// x86-64, NEON on ARM). Lane-wise + and * (a scalar operand applies to every lane) round
+/// exactly as glm::vec4's per-channel arithmetic, so filtering in float4 gives the same bits.
+using float4 = float __attribute__((vector_size(16)));
+
 using int4 = std::int32_t __attribute__((vector_size(16)));
+
+inline glm::vec4 to_vec4(float4 v) noexcept { return {v[0], v[1], v[2], v[3]}; }
 
 /// Four UNORM8 bytes to float: float(b) * (1 / 255) each, as raster::unorm8_to_float.
 TESSERA_SAMPLER_INLINE float4 unorm8x4_to_float4(const std::byte* p) noexcept {
@@ -341,25 +344,19 @@ struct AddressAxis {
     }
 };
 
-/// What the filter computes from texels: point() of one texel, bilinear() of the 2 x 2 with
-/// weights w (of (x0, y0), (x0, y1), (x1, y0), (x1, y1), each product summed left to right).
-/// For Sample*, the texels themselves ...
+/// What a texel is filtered as: the texel itself (Sample*) ...
 struct Identity {
-    TESSERA_SAMPLER_INLINE float4 point(float4 texel) const noexcept { return texel; }
-    TESSERA_SAMPLER_INLINE float4 bilinear(float4 t00, float4 t01, float4 t10, float4 t11, float4 w) const noexcept {
-        return t00 * w[0] + t01 * w[1] + t10 * w[2] + t11 * w[3];
-    }
+    TESSERA_SAMPLER_INLINE float4 operator()(float4 texel) const noexcept { return texel; }
 };
 
-/// ... for SampleCmp*, 1 where `reference {func} texel.x` holds, else 0, as raster::compare
-/// decides it (by masks rather than a switch per texel), then filtered.
+/// ... or, for SampleCmp*, 1 where `reference {func} texel.x` holds, else 0, as raster::compare
+/// decides it (by a mask rather than a switch per texel).
 struct CompareTexel {
     static_assert(unsigned(ComparisonFunc::Never) == 0 && unsigned(ComparisonFunc::Less) == 1 &&
                       unsigned(ComparisonFunc::Equal) == 2 && unsigned(ComparisonFunc::LessEqual) == 3 &&
                       unsigned(ComparisonFunc::Greater) == 4 && unsigned(ComparisonFunc::NotEqual) == 5 &&
                       unsigned(ComparisonFunc::GreaterEqual) == 6 && unsigned(ComparisonFunc::Always) == 7,
                   "D3D11_COMPARISON_FUNC less 1 is a mask of <, ==, >");
-
     static constexpr unsigned unordered = 8;  ///< a NaN operand: passes for NotEqual and Always
 
     CompareTexel(float reference_, ComparisonFunc func) noexcept
@@ -367,26 +364,11 @@ struct CompareTexel {
           passes(unsigned(func) |
                  (func == ComparisonFunc::NotEqual || func == ComparisonFunc::Always ? unordered : 0u)) {}
 
-    TESSERA_SAMPLER_INLINE float point(float4 texel) const noexcept {
+    TESSERA_SAMPLER_INLINE float operator()(float4 texel) const noexcept {
         const float t = texel[0];
         const unsigned ordered =
             unsigned(reference < t) | unsigned(reference == t) << 1 | unsigned(reference > t) << 2;
         return (passes & (ordered != 0 ? ordered : unordered)) != 0 ? 1.0f : 0.0f;
-    }
-
-    TESSERA_SAMPLER_INLINE float bilinear(float4 t00, float4 t01, float4 t10, float4 t11, float4 w) const noexcept {
-        // The four x channels in one register, compared at once (as point() does each), then
-        // the products summed in order, as Identity does.
-        const float4 t = __builtin_shufflevector(__builtin_shufflevector(t00, t01, 0, 4, 0, 4),
-                                                 __builtin_shufflevector(t10, t11, 0, 4, 0, 4), 0, 1, 4, 5);
-        const auto lanes_if = [this](unsigned bit) { return int4{} - int((passes & bit) != 0); };
-        const int4 less = reference < t;
-        const int4 equal = reference == t;
-        const int4 greater = reference > t;
-        const int4 pass = (less & lanes_if(1)) | (equal & lanes_if(2)) | (greater & lanes_if(4)) |
-                          (~(less | equal | greater) & lanes_if(unordered));
-        const float4 p = float4(pass & int4(float4{} + 1.0f)) * w;
-        return p[0] + p[1] + p[2] + p[3];
     }
 
     float reference;
@@ -425,13 +407,14 @@ struct LevelFilter {
         : sampler(ss), axis_u{ss.address_u}, axis_v{ss.address_v}, uvuv(reduce(ss, uv)) {}
 
     /// Texel (x, y) of `level`, x and y as the address modes give them (-1: the border).
-    TESSERA_SAMPLER_INLINE float4 tap(const Level& level, int x, int y) const noexcept {
+    template <class Op>
+    TESSERA_SAMPLER_INLINE auto tap(const Level& level, int x, int y, const Op& op) const noexcept {
         if constexpr (may_border) {
-            if ((x | y) < 0) return border_texel<F>(sampler.border_color);
+            if ((x | y) < 0) return op(border_texel<F>(sampler.border_color));
         }
         // Non-negative and below 16384 * 16384: unsigned arithmetic, zero-extended for free.
         const unsigned i = unsigned(y) * unsigned(level.width) + unsigned(x);
-        return load_texel<F>(level.texels + std::size_t(i) * texel_bytes);
+        return op(load_texel<F>(level.texels + std::size_t(i) * texel_bytes));
     }
 
     /// Spec 7.18.8: the 2 x 2 texels from texel (u0, v0) of `level`, with weights (of u0 + 1
@@ -444,7 +427,8 @@ struct LevelFilter {
         // (wu0 wv0, wu0 wv1, wu1 wv0, wu1 wv1), the weights of (x0, y0), (x0, y1), (x1, y0), (x1, y1).
         const float4 w = __builtin_shufflevector(w0, w1, lu, lu, lu + 4, lu + 4) *
                          __builtin_shufflevector(w0, w1, lu + 1, lu + 5, lu + 1, lu + 5);
-        return op.bilinear(tap(level, x0, y0), tap(level, x0, y1), tap(level, x1, y0), tap(level, x1, y1), w);
+        return tap(level, x0, y0, op) * w[0] + tap(level, x0, y1, op) * w[1] + tap(level, x1, y0, op) * w[2] +
+               tap(level, x1, y1, op) * w[3];
     }
 
     /// Filters level `a`, or blends levels `a` and `b` as a * (1 - w1) + b * w1 where w1 is not
@@ -461,9 +445,9 @@ struct LevelFilter {
         const auto blend = [w1](auto sample_a, auto sample_b) { return sample_a * (1.0f - w1) + sample_b * w1; };
         if (!linear) {
             const int4 t = texel_coordinates(s).floor;
-            const auto pa = op.point(tap(a, axis_u.texel(t[0], a.width), axis_v.texel(t[1], a.height)));
+            const auto pa = tap(a, axis_u.texel(t[0], a.width), axis_v.texel(t[1], a.height), op);
             if (w1 == 0.0f) return pa;
-            return blend(pa, op.point(tap(b, axis_u.texel(t[2], b.width), axis_v.texel(t[3], b.height))));
+            return blend(pa, tap(b, axis_u.texel(t[2], b.width), axis_v.texel(t[3], b.height), op));
         }
         const TexelCoordinates c = texel_coordinates(s - 0.5f);
         const float4 c0 = 1.0f - c.frac;
@@ -506,9 +490,9 @@ TESSERA_SAMPLER_INLINE auto sample_at_lod(const raster::Surface* levels, int cou
 }
 
 template <Format F, TextureAddressMode MU, TextureAddressMode MV>
-float4 sample_kernel(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv,
-                     float lod) noexcept {
-    return sample_at_lod<F, MU, MV>(levels, count, ss, uv, lod, Identity{});
+glm::vec4 sample_kernel(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv,
+                        float lod) noexcept {
+    return to_vec4(sample_at_lod<F, MU, MV>(levels, count, ss, uv, lod, Identity{}));
 }
 
 template <Format F, TextureAddressMode MU, TextureAddressMode MV>

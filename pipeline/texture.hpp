@@ -226,16 +226,12 @@ inline float bias_and_clamp_lod(float lod, const SamplerState& ss) noexcept {
     return d3d_max(ss.min_lod, d3d_min(ss.max_lod, lod + ss.mip_lod_bias));
 }
 
-/// Four floats in one SIMD register (a GCC and Clang vector extension): how the kernels
-/// return a colour, in one register rather than through memory.
-using float4 = float __attribute__((vector_size(16)));
-
 /// The sampling kernels (texture.cpp): filtering of a bound chain at an LOD that already has
 /// bias and sampler clamps applied (spec 7.18.10), built for one format and address-mode pair,
 /// of colours (Sample*) and of comparisons against a reference not yet quantized (SampleCmp*).
 struct SamplingKernels {
-    float4 (*sample)(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv,
-                     float lod) noexcept;
+    glm::vec4 (*sample)(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv,
+                        float lod) noexcept;
     float (*compare)(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv, float reference,
                      float lod) noexcept;
 };
@@ -255,8 +251,7 @@ inline const SamplingKernels& kernels_for(Format format, const SamplerState& ss)
 inline glm::vec4 sample_lod(TextureView tex, const SamplerState& ss, glm::vec2 uv, float clamped_lod) noexcept {
     if (!tex.bound()) return glm::vec4(0.0f);
     const raster::Surface* levels = tex.levels().data();
-    const float4 c = kernels_for(levels[0].format(), ss).sample(levels, tex.mip_levels(), ss, uv, clamped_lod);
-    return {c[0], c[1], c[2], c[3]};
+    return kernels_for(levels[0].format(), ss).sample(levels, tex.mip_levels(), ss, uv, clamped_lod);
 }
 
 inline float sample_cmp_lod(TextureView tex, const SamplerState& ss, glm::vec2 uv, float reference,
