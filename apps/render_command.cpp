@@ -158,7 +158,10 @@ void add_render_command(CLI::App& app) {
     CLI::Option* frames = render->add_option("--frames", options->frames, "Frames along the camera path (1..1000000)")
                               ->check(CLI::Range(1, 1000000));
     CLI::Option* path = render->add_option(
-        "--path", options->path, "Camera path JSON: {\"poses\": [{\"t\": 0, \"camera\": [x,y,z,yaw,pitch]}, ...]}");
+        "--path", options->path,
+        "Camera path JSON: {\"poses\": [{\"t\": 0, \"camera\": [x,y,z,yaw,pitch]}, ...]}, t in seconds, strictly "
+        "increasing; frame i of N is at t_i = t_first + (t_last - t_first) i / (N - 1), its pose interpolated "
+        "linearly, its snow at --time + t_i");
     frames->needs(path);
     path->needs(frames);
 
