@@ -50,13 +50,12 @@
 // coordinates and 8.8 LODs, so float32 (finer) conforms; NaN coordinates become 0, as the
 // spec's float-to-fixed conversion does. Anisotropic filtering is not provided.
 //
-// Implementation: the LOD is computed inline here (std::log2 of one square root); the filtering
-// is in texture.cpp, in kernels built per format and address-mode pair (both axes Wrap, both
-// Clamp, or any other pair read from the sampler at run time), chosen by one table look-up per
-// call. A kernel range-reduces the coordinates once for both levels of a trilinear sample,
-// computes both levels' texel coordinates and weights in one 4-lane SIMD pass, converts UNORM8
-// texels four channels at a time and compares a PCF footprint's four texels at once. The
-// arithmetic is the spec's in a fixed order, so the results are the same bits as the
+// Implementation: the LOD is computed inline here; the filtering is in texture.cpp, in kernels
+// built per format and address-mode pair (both axes Wrap, both Clamp, or any other pair read
+// from the sampler at run time), chosen by one table look-up per call. A kernel range-reduces
+// the coordinates once for both levels of a trilinear sample, computes both levels' texel
+// coordinates and weights in one 4-lane SIMD pass and converts UNORM8 texels four channels at a
+// time; the arithmetic is the spec's in a fixed order, so the results are the same bits as the
 // straightforward per-texel evaluation (NaN results aside: D3D11 leaves their sign open).
 #pragma once
 
@@ -227,16 +226,12 @@ inline float bias_and_clamp_lod(float lod, const SamplerState& ss) noexcept {
     return d3d_max(ss.min_lod, d3d_min(ss.max_lod, lod + ss.mip_lod_bias));
 }
 
-/// Four floats in one SIMD register (a GCC and Clang vector extension): how the kernels
-/// return a colour, in one register rather than through memory.
-using float4 = float __attribute__((vector_size(16)));
-
 /// The sampling kernels (texture.cpp): filtering of a bound chain at an LOD that already has
 /// bias and sampler clamps applied (spec 7.18.10), built for one format and address-mode pair,
 /// of colours (Sample*) and of comparisons against a reference not yet quantized (SampleCmp*).
 struct SamplingKernels {
-    float4 (*sample)(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv,
-                     float lod) noexcept;
+    glm::vec4 (*sample)(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv,
+                        float lod) noexcept;
     float (*compare)(const raster::Surface* levels, int count, const SamplerState& ss, glm::vec2 uv, float reference,
                      float lod) noexcept;
 };
@@ -256,8 +251,7 @@ inline const SamplingKernels& kernels_for(Format format, const SamplerState& ss)
 inline glm::vec4 sample_lod(TextureView tex, const SamplerState& ss, glm::vec2 uv, float clamped_lod) noexcept {
     if (!tex.bound()) return glm::vec4(0.0f);
     const raster::Surface* levels = tex.levels().data();
-    const float4 c = kernels_for(levels[0].format(), ss).sample(levels, tex.mip_levels(), ss, uv, clamped_lod);
-    return {c[0], c[1], c[2], c[3]};
+    return kernels_for(levels[0].format(), ss).sample(levels, tex.mip_levels(), ss, uv, clamped_lod);
 }
 
 inline float sample_cmp_lod(TextureView tex, const SamplerState& ss, glm::vec2 uv, float reference,
