@@ -1,7 +1,9 @@
 // The canonical snowfield frame (SCENE.md, scene/frame.hpp) at 1280 x 720: milliseconds per
 // frame at 1 and 2 threads, with and without depth of field, the per-pass milliseconds (the
 // mean over the run's frames, as counters; take their median over repetitions) and the heap
-// allocations per steady-state frame. Release builds only:
+// allocations per steady-state frame, and the process's peak resident memory so far (getrusage;
+// with the filter below the first benchmark's figure is one renderer's, later ones the maximum
+// over the runs before). Release builds only:
 //
 //   ./build/release/bench/tessera_bench --benchmark_filter=BM_Frame --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true   (one command line)
@@ -9,6 +11,8 @@
 
 #include <cstdint>
 #include <string>
+
+#include <sys/resource.h>
 
 #include "allocation_counter.hpp"
 #include "scene/frame.hpp"
@@ -48,6 +52,9 @@ void BM_Frame(benchmark::State& st) {
     }
     st.counters["allocs/frame"] = double(allocations) / n;
     st.counters["Mpixels_shaded"] = double(pixels) / n / 1e6;
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    st.counters["peak_rss_MB"] = double(usage.ru_maxrss) / 1024.0;
 }
 
 }  // namespace
