@@ -30,6 +30,8 @@ inline constexpr float terrain_extent = 100.0f;
 /// The heightmap value the generator puts under the default camera, at uv (0.5, 0.4): 2 units.
 inline constexpr double heightmap_camera_value = 0.25;
 
+/// The snowfield's four textures as 8-bit images: what generate_assets() makes, save_assets()
+/// writes and load_assets() reads.
 struct Assets {
     Image8 heightmap;   ///< 256 x 256 grey; texel (i, j) covers world x = -50 + 100 (i + 0.5) / 256,
                         ///< z = -50 + 100 (j + 0.5) / 256 (row 0 is v = 0, i.e. z = -50)
@@ -37,6 +39,7 @@ struct Assets {
     Image8 terrain;     ///< 512 x 512 RGB snow and rock, tileable
     Image8 snowflake;   ///< 32 x 32 RGBA, white, six arms, alpha = coverage
 
+    /// Byte-for-byte equality of all four images (the determinism tests compare with it).
     bool operator==(const Assets&) const = default;
 };
 

@@ -10,22 +10,33 @@
 namespace tessera::scene {
 
 inline constexpr float camera_fov_y = std::numbers::pi_v<float> / 4.0f;  ///< vertical field of view
-inline constexpr float camera_near = 1.0f;
-inline constexpr float camera_far = 100.0f;
-inline constexpr float default_aspect = 1280.0f / 720.0f;
+inline constexpr float camera_near = 1.0f;    ///< near plane distance (SCENE.md)
+inline constexpr float camera_far = 100.0f;   ///< far plane distance (SCENE.md)
+inline constexpr float default_aspect = 1280.0f / 720.0f;  ///< the canonical frame's width / height
 
 inline constexpr float camera_move_speed = 5.0f;     ///< units per second (each of W/S, A/D, Q/E)
 inline constexpr float camera_turn_speed = 1.0f;     ///< radians per second (arrow keys)
 inline constexpr float camera_mouse_speed = 0.005f;  ///< radians per pixel of mouse motion
+/// The largest |pitch|, 89 degrees in radians: the view never looks straight up or down.
 inline constexpr float camera_pitch_limit = 89.0f * std::numbers::pi_v<float> / 180.0f;
 
 /// The keys held during a frame, and the mouse motion (pixels, +x right, +y down) since the last.
 struct CameraInput {
-    bool forward = false, back = false;    ///< W, S: along forward (pitch included)
-    bool left = false, right = false;      ///< A, D: strafe along the horizontal right vector
-    bool down = false, up = false;         ///< Q, E: along world -y / +y
-    bool rot_up = false, rot_down = false, rot_left = false, rot_right = false;  ///< arrows
-    float mouse_dx = 0.0f, mouse_dy = 0.0f;
+    /// W: forward along forward() (pitch included).
+    bool forward = false, back = false;    ///< S: backward along forward()
+    /// A: strafe left along the horizontal right vector.
+    bool left = false, right = false;      ///< D: strafe right along it
+    /// Q: down along world -y.
+    bool down = false, up = false;         ///< E: up along world +y
+    /// Up arrow: pitch up.
+    bool rot_up = false, rot_down = false, rot_left = false, rot_right = false;  ///< Right arrow: turn right
+    /// \var rot_down
+    /// Down arrow: pitch down.
+    /// \var rot_left
+    /// Left arrow: turn left.
+
+    /// Mouse motion in pixels along +x (right): turns right.
+    float mouse_dx = 0.0f, mouse_dy = 0.0f;  ///< Mouse motion in pixels along +y (down): looks down
 };
 
 /// Yaw turns about +y from +z towards +x (yaw pi/2 looks along +x); pitch > 0 looks up.
@@ -37,9 +48,9 @@ public:
     /// outside +-89 degrees.
     Camera(glm::vec3 position, float yaw_radians, float pitch_radians);
 
-    glm::vec3 position() const { return position_; }
-    float yaw() const { return yaw_; }
-    float pitch() const { return pitch_; }
+    glm::vec3 position() const { return position_; }  ///< the eye, in world space
+    float yaw() const { return yaw_; }      ///< radians about +y, in [-pi, pi)
+    float pitch() const { return pitch_; }  ///< radians, within +-camera_pitch_limit
 
     /// (sin yaw cos pitch, sin pitch, cos yaw cos pitch): unit length.
     glm::vec3 forward() const;

@@ -18,12 +18,13 @@ namespace tessera::scene {
 
 /// One key pose: a time in seconds, a position, yaw and pitch in degrees (as --camera takes them).
 struct CameraKey {
-    float t = 0.0f;
-    glm::vec3 position{0.0f};
-    float yaw_deg = 0.0f;
-    float pitch_deg = 0.0f;
+    float t = 0.0f;            ///< seconds
+    glm::vec3 position{0.0f};  ///< the eye, in world space
+    float yaw_deg = 0.0f;      ///< degrees (Camera's yaw)
+    float pitch_deg = 0.0f;    ///< degrees, within [-89, 89]
 };
 
+/// Key poses in increasing time, checked once, interpolated linearly for `--frames N --path`.
 class CameraPath {
 public:
     /// Throws std::invalid_argument naming the key (by index) for no keys, a non-finite value,
@@ -46,9 +47,9 @@ public:
         }
     }
 
-    float start() const { return keys_.front().t; }
-    float end() const { return keys_.back().t; }
-    const std::vector<CameraKey>& keys() const { return keys_; }
+    float start() const { return keys_.front().t; }  ///< the first key's time
+    float end() const { return keys_.back().t; }     ///< the last key's time
+    const std::vector<CameraKey>& keys() const { return keys_; }  ///< the keys as given
 
     /// The pose at time t: linear in position, yaw and pitch (degrees, as written: a yaw from
     /// 350 to 10 turns the long way round; write 370 for the short way) between the two keys
@@ -65,6 +66,7 @@ public:
         return {t, a.position + (b.position - a.position) * s, mix(a.yaw_deg, b.yaw_deg),
                 mix(a.pitch_deg, b.pitch_deg)};
     }
+    /// The camera at time t: key_at(t) with its angles in radians.
     Camera at(float t) const {
         const CameraKey k = key_at(t);
         // (d * pi) / 180, the rounding of camera_pitch_limit and camera_from_pose.

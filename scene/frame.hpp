@@ -35,21 +35,23 @@
 #include "scene/camera.hpp"
 #include "scene/meshes.hpp"
 
+/// The snowfield of SCENE.md: its assets, meshes, camera and lights, and the frame's six passes
+/// (FrameRenderer), which `tessera render` and `tessera view` draw.
 namespace tessera::scene {
 
 /// Everything a frame depends on besides the assets; the defaults are SCENE.md's canonical frame.
 struct FrameSettings {
-    int width = 1280;
-    int height = 720;
-    Camera camera{};
+    int width = 1280;             ///< pixels, of every frame-sized target
+    int height = 720;             ///< pixels
+    Camera camera{};              ///< the viewer's camera (also the tessellation's distance)
     float time = 0.0f;            ///< seconds; the snow falls with it
     bool depth_of_field = true;   ///< passes 2, 4 and 5
     bool wireframe = false;       ///< the terrain's triangles as lines
-    bool shadows = true;
+    bool shadows = true;          ///< pass 1 and the shadow test
     bool pcf = false;             ///< 2 x 2 percentage-closer filtering of the shadow map
-    float tessellation_distance = 10.0f;
+    float tessellation_distance = 10.0f;  ///< world units from the camera to an edge or centre
     float near_factor = 16.0f;    ///< tessellation factor closer than the distance
-    float far_factor = 2.0f;
+    float far_factor = 2.0f;      ///< tessellation factor at or beyond it
 
     /// Throws std::invalid_argument naming the bad value: a width or height outside
     /// 1 .. raster::max_surface_dimension, a non-finite time, a negative or NaN tessellation
@@ -57,19 +59,22 @@ struct FrameSettings {
     void validate() const;
 };
 
+/// What one pass of a frame did and how long it took.
 struct PassStats {
-    std::string name;
-    double milliseconds = 0.0;
+    std::string name;               ///< "shadow", "depth", "scene", "horizontal blur", ...
+    double milliseconds = 0.0;      ///< wall-clock time of the pass
     pipeline::DrawStats draws;      ///< the sum of the pass's draws
     std::uint64_t patches = 0;      ///< terrain patches submitted (draws.patches_culled of them culled)
 
+    /// Terrain patches that reached the tessellator's output (submitted minus culled).
     std::uint64_t patches_drawn() const { return patches - draws.patches_culled; }
 };
 
+/// The passes of one frame, for --stats and the viewer's panel.
 struct FrameStats {
     std::vector<PassStats> passes;  ///< in order; reuse one FrameStats to render without allocating
-    double total_milliseconds() const;
-    pipeline::DrawStats total() const;
+    double total_milliseconds() const;   ///< the sum of the passes' times
+    pipeline::DrawStats total() const;   ///< the sum of the passes' draw counts
     /// The pass of that name, or nullptr.
     const PassStats* find(const std::string& name) const;
 };
@@ -96,14 +101,14 @@ public:
     const raster::Surface& shadow_map() const { return shadow_map_; }        ///< D32, 2048 x 2048
     const raster::Surface& depth_texture() const { return depth_texture_; }  ///< R32F z / w, pass 2
     const raster::Surface& scene_texture() const { return scene_texture_; }  ///< RGBA32F, pass 3
-    const raster::Surface& back_buffer() const { return back_buffer_; }
+    const raster::Surface& back_buffer() const { return back_buffer_; }      ///< R8G8B8A8_UNORM, pass 6
 
     /// The snow points a frame at `time` draws (recomputed in place when the time changes;
     /// equal to snow_mesh(time).vertices). Throws std::invalid_argument for a non-finite time.
     std::span<const MeshVertex> snow_at(float time);
 
-    glm::vec3 sphere_centre() const { return sphere_centre_; }
-    glm::vec3 cube_centre() const { return cube_centre_; }
+    glm::vec3 sphere_centre() const { return sphere_centre_; }  ///< on the loaded heightmap (scene::sphere_centre)
+    glm::vec3 cube_centre() const { return cube_centre_; }      ///< on the loaded heightmap (scene::cube_centre)
 
 private:
     void resize(int width, int height);

@@ -18,21 +18,22 @@ namespace tessera::scene {
 
 /// The seed's VertexIn: position, texture coordinate, normal. Floats only.
 struct MeshVertex {
-    glm::vec3 position;
-    glm::vec2 tex;
-    glm::vec3 normal;
+    glm::vec3 position;  ///< object space
+    glm::vec2 tex;       ///< texture coordinate
+    glm::vec3 normal;    ///< object space, unit
 };
 static_assert(std::is_trivially_copyable_v<MeshVertex>);
 static_assert(sizeof(MeshVertex) == 8 * sizeof(float));
 
+/// A vertex buffer and an index buffer, drawn with the topology of its use.
 struct Mesh {
-    std::vector<MeshVertex> vertices;
+    std::vector<MeshVertex> vertices;    ///< the vertex buffer
     std::vector<std::uint32_t> indices;  ///< triangles (3 per), patches (4 per) or lines, per mesh
 };
 
 /// The terrain: 100 x 100 patches of 1 unit on XZ, centred at the origin.
 inline constexpr int terrain_patches_per_side = 100;
-inline constexpr int terrain_grid_side = terrain_patches_per_side + 1;  // 101 x 101 control points
+inline constexpr int terrain_grid_side = terrain_patches_per_side + 1;  ///< 101 x 101 control points
 
 /// The shared 101 x 101 grid of control points, vertex (i, j) at index j * 101 + i with position
 /// (i - 50, 0, j - 50), uv ((x + 50) / 100, (z + 50) / 100) = (i / 100, j / 100), normal (0, 1, 0);
@@ -40,13 +41,13 @@ inline constexpr int terrain_grid_side = terrain_patches_per_side + 1;  // 101 x
 /// its control points in the order (x0, z0), (x1, z0), (x1, z1), (x0, z1).
 Mesh terrain_patches();
 
+inline constexpr int sphere_slices = 32;  ///< the sphere's divisions around +y
+inline constexpr int sphere_stacks = 16;  ///< the sphere's divisions from pole to pole
 /// The sphere: radius 1 centred at the origin, 32 slices x 16 stacks. Vertex (stack k, slice s),
 /// k = 0..16 from the top pole (+y) down, s = 0..32 around (s = 32 repeats s = 0 for the seam), at
 /// index k * 33 + s: polar angle phi = pi k / 16, azimuth theta = 2 pi s / 32, position = normal =
 /// (sin phi cos theta, cos phi, sin phi sin theta), uv (s / 32, k / 16). 33 * 17 = 561 vertices;
 /// the pole stacks have one triangle per slice and the others two: 32 * 2 * 15 = 960 triangles.
-inline constexpr int sphere_slices = 32;
-inline constexpr int sphere_stacks = 16;
 Mesh sphere();
 
 /// The cube: edge 2 centred at the origin; 6 faces of 4 vertices (24) with the face's outward
@@ -70,7 +71,7 @@ glm::mat4 orthographic_pixels(int width, int height);
 inline constexpr int snow_point_count = 10000;
 inline constexpr float snow_height = 20.0f;     ///< y wraps modulo this
 inline constexpr float snow_fall_speed = 1.0f;  ///< units per second
-inline constexpr std::uint32_t snow_seed = 12345;
+inline constexpr std::uint32_t snow_seed = 12345;  ///< the xorshift32 state the snow starts from
 
 /// One xorshift32 step (Marsaglia): x ^= x << 13; x ^= x >> 17; x ^= x << 5.
 constexpr std::uint32_t xorshift32(std::uint32_t x) {

@@ -10,9 +10,14 @@ namespace tessera::scene {
 /// An 8-bit image: `channels` bytes per pixel (1 grey, 2 grey+alpha, 3 RGB, 4 RGBA),
 /// rows top to bottom, tightly packed (pixels.size() == width * height * channels).
 struct Image8 {
-    int width = 0, height = 0, channels = 0;
-    std::vector<std::uint8_t> pixels;
+    /// Pixels per row.
+    int width = 0, height = 0, channels = 0;  ///< bytes per pixel, 1 .. 4
+    /// \var height
+    /// Rows.
 
+    std::vector<std::uint8_t> pixels;  ///< row-major, top row first, width * height * channels bytes
+
+    /// Same size, channel count and bytes.
     bool operator==(const Image8&) const = default;
 };
 

@@ -22,9 +22,9 @@ inline constexpr raster::Format depth_texture_format = raster::Format::R32_FLOAT
 
 /// The sphere stands at (3, h + 1.5, 3), the cube at (-3, h + 1.0, 4), h the terrain below.
 inline constexpr glm::vec2 sphere_ground_xz{3.0f, 3.0f};
-inline constexpr float sphere_lift = 1.5f;
-inline constexpr glm::vec2 cube_ground_xz{-3.0f, 4.0f};
-inline constexpr float cube_lift = 1.0f;
+inline constexpr float sphere_lift = 1.5f;               ///< the sphere's centre above the terrain
+inline constexpr glm::vec2 cube_ground_xz{-3.0f, 4.0f};  ///< the cube's x and z
+inline constexpr float cube_lift = 1.0f;                 ///< the cube's centre above the terrain
 
 /// The terrain's world height at (x, z): sample_height_bilinear at uv ((x + 50) / 100,
 /// (z + 50) / 100) times height_scale, as the domain shader displaces it. Throws

@@ -20,7 +20,11 @@
 
 namespace tessera::shaders {
 
-enum class BlurDirection { Horizontal, Vertical };
+/// Which way a BlurShader takes its taps.
+enum class BlurDirection {
+    Horizontal,  ///< left and right of the texel (pass 4)
+    Vertical     ///< above and below it (pass 5)
+};
 
 inline constexpr int blur_radius = 4;                 ///< taps each side of the texel
 inline constexpr int blur_taps = 2 * blur_radius + 1;  ///< 9
@@ -36,28 +40,32 @@ inline constexpr std::array<float, blur_radius + 1> blur_weights = [] {
     return w;
 }();
 
+/// The 9-tap, depth-gated blur along Direction: the seed's HorizontalBlurShader and
+/// VerticalBlurShader in one implementation (those two add the name and validate()).
 template <BlurDirection Direction>
 struct BlurShader {
-    static constexpr BlurDirection direction = Direction;
+    static constexpr BlurDirection direction = Direction;  ///< the template argument
 
     /// "Screen width" (horizontal) or the screen height (vertical): pixels along the blur.
     struct ScreenSizeBuffer {
-        float screen_size = 0.0f;
+        float screen_size = 0.0f;  ///< pixels; the taps are 1 / screen_size apart
     };
 
+    /// The vertex stage's output and the pixel stage's input: the position and the nine taps.
     struct PixelIn {
         glm::vec4 position;          ///< SV_Position
         glm::vec2 tex[blur_taps];    ///< taps at offsets -4 .. +4 texels; tex[4] is the texel itself
     };
 
     MatrixBuffer matrices;            ///< "Passed in: World, view and projection matrices"
-    ScreenSizeBuffer screen;
+    ScreenSizeBuffer screen;          ///< "Screen width" (or height): the texel size
     pipeline::TextureView texture;    ///< the scene (or the horizontal blur's result)
     pipeline::TextureView depth_map;  ///< the depth pass: z / w in x
+    /// Point, clamp: each tap reads one whole texel, taps past the edge read the edge texel.
     pipeline::SamplerState sampler = point_clamp_sampler();
-    float depth_threshold = 0.95f;
+    float depth_threshold = 0.95f;    ///< a centre depth below this keeps its own colour (SCENE.md)
 
-    // Vertex shader.
+    /// The vertex shader: the clip position and the taps tex + k / screen_size, k = -4 .. 4.
     template <MeshVertexLike V>
     PixelIn vertex(const V& in) const {
         PixelIn out;
@@ -76,7 +84,8 @@ struct BlurShader {
         return out;
     }
 
-    // Pixel shader.
+    /// The pixel shader: the texel's own colour where the depth map is below depth_threshold,
+    /// else the weighted sum of the nine taps; alpha 1.
     glm::vec4 pixel(const PixelIn& in) const {
         // "Finds the depth position by sampling the depth texture."
         const float depth = depth_map.SampleLevel(sampler, in.tex[blur_radius], 0.0f).x;

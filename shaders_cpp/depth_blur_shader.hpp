@@ -12,17 +12,19 @@
 
 namespace tessera::shaders {
 
+/// The seed's DepthBlurShader: z / w of the sphere and the cube as grey (shadow and depth passes).
 struct DepthBlurShader {
-    static constexpr const char* name = "DepthBlurShader";
+    static constexpr const char* name = "DepthBlurShader";  ///< for error messages (pipeline::shader_name)
 
+    /// The vertex stage's output and the pixel stage's input.
     struct PixelIn {
         glm::vec4 position;        ///< SV_Position
-        glm::vec4 depth_position;
+        glm::vec4 depth_position;  ///< the clip position again: SV_Position arrives in pixels
     };
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
 
-    // Vertex shader.
+    /// The vertex shader: the clip position, twice.
     template <MeshVertexLike V>
     PixelIn vertex(const V& in) const {
         // "Sets the output position to the input position multiplied by the world, view and
@@ -32,7 +34,7 @@ struct DepthBlurShader {
         return {position, position};
     }
 
-    // Pixel shader.
+    /// The pixel shader: depth_position.z / depth_position.w as grey, alpha 1.
     glm::vec4 pixel(const PixelIn& in) const {
         // "Finds the depth value as the depth position's z component divided by the w component."
         const float depth = in.depth_position.z / in.depth_position.w;

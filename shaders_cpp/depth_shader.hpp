@@ -15,9 +15,12 @@
 
 namespace tessera::shaders {
 
+/// The seed's DepthShader: the tessellated, heightmapped terrain's z / w as grey (shadow and depth
+/// passes). Its vertex, hull and patch-constant stages are TerrainTessellation's.
 struct DepthShader : TerrainTessellation {
-    static constexpr const char* name = "DepthShader";
+    static constexpr const char* name = "DepthShader";  ///< for error messages (pipeline::shader_name)
 
+    /// The domain stage's output and the pixel stage's input.
     struct PixelIn {
         glm::vec4 position;        ///< SV_Position
         glm::vec4 depth_position;  ///< the clip-space position again, interpolated for z / w
@@ -26,14 +29,14 @@ struct DepthShader : TerrainTessellation {
     // Vertex shader: "Alters nothing" (TerrainTessellation::vertex).
     // Hull shader: "Same as TessellationQuadShader" (TerrainTessellation::hull, patch_constants).
 
-    // Domain shader: "Same as TessellationQuadShader": the same surface point; this pass needs
-    // only its clip-space position.
+    /// The domain shader: "Same as TessellationQuadShader": the same surface point; this pass
+    /// needs only its clip-space position.
     PixelIn domain(const TessellationFactors&, const glm::vec2& uv, const OutputPatch& patch) const {
         const glm::vec4 clip = surface_point(uv, patch).clip;
         return {clip, clip};
     }
 
-    // Pixel shader.
+    /// The pixel shader: depth_position.z / depth_position.w as grey, alpha 1.
     glm::vec4 pixel(const PixelIn& in) const {
         // "Finds the depth value by dividing the z component of the pixel's position by the w
         // coordinate of the pixel's position."

@@ -24,7 +24,8 @@ namespace tessera::shaders {
 /// A billboard's corners in world space, in strip order top-left, top-right, bottom-left,
 /// bottom-right as seen from the camera, with their texture coordinates (0, 0) .. (1, 1).
 struct Billboard {
-    std::array<glm::vec3, 4> corners;
+    std::array<glm::vec3, 4> corners;  ///< world space, in strip order
+    /// The corners' texture coordinates, the same for every billboard.
     static constexpr std::array<glm::vec2, 4> tex{glm::vec2(0.0f, 0.0f), glm::vec2(1.0f, 0.0f), glm::vec2(0.0f, 1.0f),
                                                   glm::vec2(1.0f, 1.0f)};
 };
@@ -55,30 +56,34 @@ inline std::optional<Billboard> billboard(const glm::vec3& point, const glm::vec
     return Billboard{{point + right - up, point - right - up, point + right + up, point - right + up}};
 }
 
+/// The seed's GeometryShader: every snow point becomes a camera-facing, snowflake-textured quad
+/// whose texels of alpha below 0.5 are discarded.
 struct GeometryShader {
-    static constexpr const char* name = "GeometryShader";
-    static constexpr int max_vertex_count = 4;
+    static constexpr const char* name = "GeometryShader";  ///< for error messages (pipeline::shader_name)
+    static constexpr int max_vertex_count = 4;  ///< [maxvertexcount(4)]: one 4-vertex strip per point
 
+    /// The geometry stage's output and the pixel stage's input.
     struct PixelIn {
         glm::vec4 position;        ///< SV_Position
-        glm::vec2 tex;
+        glm::vec2 tex;             ///< TEXCOORD0, (0, 0) .. (1, 1) across the billboard
         glm::vec4 depth_position;  ///< for GeometryDepthShader's z / w
     };
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
     CameraBuffer camera;    ///< "Camera position"
     pipeline::TextureView texture;  ///< the snowflake
+    /// The snowflake's: trilinear, clamp.
     pipeline::SamplerState sampler = trilinear_sampler(pipeline::TextureAddressMode::Clamp);
 
-    // Vertex shader: "Alters nothing but is a necessary part of the shader pipeline."
+    /// The vertex shader: "Alters nothing but is a necessary part of the shader pipeline."
     template <MeshVertexLike V>
     VertexIn vertex(const V& in) const {
         return {in.position, in.tex, in.normal};
     }
 
-    // Geometry shader: "Receives the camera's position through a vector", builds the billboard
-    // (see billboard()), then "multiplies these position values by the world, view and
-    // projection matrices and streams the output".
+    /// The geometry shader: "Receives the camera's position through a vector", builds the
+    /// billboard (see billboard()), then "multiplies these position values by the world, view and
+    /// projection matrices and streams the output".
     void geometry(const std::array<VertexIn, 1>& point, pipeline::TriangleStream<PixelIn>& out) const {
         const std::optional<Billboard> quad = billboard(point[0].position, camera.camera_position);
         if (!quad) return;
@@ -89,7 +94,8 @@ struct GeometryShader {
         out.RestartStrip();
     }
 
-    // Pixel shader.
+    /// The pixel shader: the snowflake's colour, discarded (std::nullopt) where its alpha is below
+    /// 0.5, as HLSL's clip.
     std::optional<glm::vec4> pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
         // "Samples the texture and sets the output colour to the colour from the texture."
         const glm::vec4 colour = texture.Sample(sampler, in.tex, quad.ddx(&PixelIn::tex), quad.ddy(&PixelIn::tex));
@@ -110,8 +116,9 @@ struct GeometryShader {
 /// The snow in the depth pass: GeometryShader's vertex and geometry stages and alpha clip,
 /// writing z / w as grey like the DepthShader.
 struct GeometryDepthShader : GeometryShader {
-    static constexpr const char* name = "GeometryDepthShader";
+    static constexpr const char* name = "GeometryDepthShader";  ///< for error messages (pipeline::shader_name)
 
+    /// The pixel shader: GeometryShader's alpha clip, then depth_position.z / w as grey.
     std::optional<glm::vec4> pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
         if (!GeometryShader::pixel(in, quad)) return std::nullopt;
         const float depth = in.depth_position.z / in.depth_position.w;

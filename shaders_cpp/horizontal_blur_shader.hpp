@@ -10,8 +10,10 @@
 
 namespace tessera::shaders {
 
+/// The seed's HorizontalBlurShader: the depth-of-field blur along x (pass 4); see BlurShader.
 struct HorizontalBlurShader : BlurShader<BlurDirection::Horizontal> {
-    static constexpr const char* name = "HorizontalBlurShader";
+    static constexpr const char* name = "HorizontalBlurShader";  ///< for error messages (pipeline::shader_name)
+    /// Throws std::invalid_argument naming the shader and the bad value (BlurShader::validate).
     void validate() const { BlurShader::validate(name); }
 };
 

@@ -27,9 +27,11 @@
 
 namespace tessera::shaders {
 
+/// The seed's LightShader: the sphere under both lights, with a Blinn-Phong specular term. Set
+/// the constants, call validate(), then draw.
 struct LightShader {
-    static constexpr const char* name = "LightShader";
-    static constexpr int light_count = 2;
+    static constexpr const char* name = "LightShader";  ///< for error messages (pipeline::shader_name)
+    static constexpr int light_count = 2;  ///< "Loops for two lights": 0 directional, 1 point
 
     /// The pixel shader's "Passed in": 2 ambient colours, 2 diffuse colours, 2 light positions,
     /// 2 light directions; and what its steps use: each light's range and attenuation, and the
@@ -37,32 +39,40 @@ struct LightShader {
     /// position, lit within `range` with attenuation 1 / (a.x + a.y d + a.z d^2); a directional
     /// light has neither range nor attenuation.
     struct LightBuffer {
+        /// Per light; their sum is the ambient term.
         std::array<glm::vec3, light_count> ambient_colour{glm::vec3(0.0f), glm::vec3(0.0f)};
+        /// Per light, times its intensity and attenuation.
         std::array<glm::vec3, light_count> diffuse_colour{glm::vec3(0.0f), glm::vec3(0.0f)};
+        /// Per light, in world space: where a point light is.
         std::array<glm::vec3, light_count> light_position{glm::vec3(0.0f), glm::vec3(0.0f)};
+        /// Per light, the way it travels; (0, 0, 0) makes it a point light.
         std::array<glm::vec3, light_count> light_direction{glm::vec3(0.0f, -1.0f, 0.0f), glm::vec3(0.0f, -1.0f, 0.0f)};
+        /// Per point light: no light beyond this distance (infinite by default).
         std::array<float, light_count> range{std::numeric_limits<float>::infinity(),
                                              std::numeric_limits<float>::infinity()};
+        /// Per point light: the constant, linear and quadratic terms (no attenuation by default).
         std::array<glm::vec3, light_count> attenuation{glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(1.0f, 0.0f, 0.0f)};
         glm::vec3 specular_colour{1.0f};  ///< SCENE.md: white
-        float specular_power = 32.0f;
+        float specular_power = 32.0f;     ///< the Blinn-Phong exponent (SCENE.md: 32)
     };
 
+    /// The vertex stage's output and the pixel stage's input (the seed's PixelInputType).
     struct PixelIn {
         glm::vec4 position;        ///< SV_Position
-        glm::vec2 tex;
+        glm::vec2 tex;             ///< TEXCOORD0
         glm::vec3 normal;          ///< world space
-        glm::vec3 world_position;
+        glm::vec3 world_position;  ///< for the point light's direction and distance
         glm::vec3 view_direction;  ///< camera - world position, not normalised
     };
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
     CameraBuffer camera;    ///< "Camera position"
-    LightBuffer lights;
+    LightBuffer lights;     ///< the pixel shader's light buffer
     pipeline::TextureView texture;  ///< SCENE.md: plain white (bind a white texture)
+    /// The texture's: trilinear, wrap.
     pipeline::SamplerState sampler = trilinear_sampler(pipeline::TextureAddressMode::Wrap);
 
-    // Vertex shader.
+    /// The vertex shader: clip and world positions, the world normal and the view direction.
     template <MeshVertexLike V>
     PixelIn vertex(const V& in) const {
         PixelIn out;
@@ -83,8 +93,8 @@ struct LightShader {
 
     /// What one light adds at a point: diffuse (before the texture) and specular.
     struct Contribution {
-        glm::vec3 diffuse{0.0f};
-        glm::vec3 specular{0.0f};
+        glm::vec3 diffuse{0.0f};   ///< diffuse colour * intensity * attenuation, times the texture later
+        glm::vec3 specular{0.0f};  ///< specular colour * pow(N . H, power) * attenuation, added after it
     };
 
     /// The loop body of the pixel shader for light i at world position p with unit normal n
@@ -120,7 +130,8 @@ struct LightShader {
         return c;
     }
 
-    // Pixel shader.
+    /// The pixel shader: ambient plus both lights' diffuse, times the texture (sampled with the
+    /// quad's derivatives of tex), plus the specular; alpha is the texture's.
     glm::vec4 pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
         using namespace pipeline::hlsl;
         // "Samples the texture to find the texture colour."

@@ -20,13 +20,18 @@
 #include "pipeline/sampler.hpp"
 #include "pipeline/texture.hpp"
 
+/// \namespace tessera
+/// Tessera, a pure-CPU software rasterizer re-implementing the Direct3D 11 pipeline (README.md).
+
+/// The seed's nine shaders as functors for pipeline::Renderer::draw: one struct per shader, its
+/// constant buffers as plain structs, and the helpers they share (shaders_cpp/README.md).
 namespace tessera::shaders {
 
 /// The seed's VertexInputType: the layout of scene::MeshVertex (position, tex, normal).
 struct VertexIn {
-    glm::vec3 position;
-    glm::vec2 tex;
-    glm::vec3 normal;
+    glm::vec3 position;  ///< POSITION, in object space
+    glm::vec2 tex;       ///< TEXCOORD0
+    glm::vec3 normal;    ///< NORMAL, in object space
 };
 static_assert(std::is_trivially_copyable_v<VertexIn> && sizeof(VertexIn) == 8 * sizeof(float));
 
@@ -42,14 +47,14 @@ concept MeshVertexLike = std::is_trivially_copyable_v<V> && requires(const V& v)
 /// The seed's MatrixBuffer: "World, view and projection matrices". GLM column-vector matrices:
 /// a point goes to clip space as projection * view * world * p (see pipeline/hlsl.hpp).
 struct MatrixBuffer {
-    glm::mat4 world{1.0f};
-    glm::mat4 view{1.0f};
-    glm::mat4 projection{1.0f};
+    glm::mat4 world{1.0f};       ///< object to world space
+    glm::mat4 view{1.0f};        ///< world to view (camera) space
+    glm::mat4 projection{1.0f};  ///< view to clip space
 };
 
 /// The seed's CameraBuffer: "Camera position", in world space.
 struct CameraBuffer {
-    glm::vec3 camera_position{0.0f};
+    glm::vec3 camera_position{0.0f};  ///< the viewer's eye: view vectors, billboards, tessellation distance
 };
 
 /// projection * view * world * (p, 1).
@@ -94,9 +99,12 @@ inline pipeline::SamplerState point_clamp_sampler() {
     return s;
 }
 
+/// The checks behind the shaders' validate() methods, which name the shader and the bad value.
 namespace detail {
 
+/// v as text, for the error messages.
 inline std::string describe(float v) { return std::to_string(v); }
+/// v as "(x, y, z)", for the error messages.
 inline std::string describe(const glm::vec3& v) {
     // Appended piece by piece: GCC 12's -Wrestrict misfires on "literal" + std::string.
     std::string s(1, '(');
@@ -108,8 +116,11 @@ inline std::string describe(const glm::vec3& v) {
     s += ')';
     return s;
 }
+/// True unless v is NaN or infinite.
 inline bool finite(float v) { return std::isfinite(v); }
+/// True when every component of v is finite.
 inline bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+/// True when every entry of m is finite.
 inline bool finite(const glm::mat4& m) {
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r)
@@ -126,15 +137,18 @@ void require(bool ok, std::string_view shader, std::string_view what, const T& v
     }
 }
 
+/// Throws std::invalid_argument "<shader>: <what> is <value>, must be finite" unless value is finite.
 template <class T>
 void require_finite(std::string_view shader, std::string_view what, const T& value) {
     require(finite(value), shader, what, value, "must be finite");
 }
 
+/// Throws std::invalid_argument "<shader>: <what> has a non-finite entry" unless m is finite.
 inline void require_finite(std::string_view shader, std::string_view what, const glm::mat4& m) {
     if (!finite(m)) throw std::invalid_argument(std::string(shader) + ": " + std::string(what) + " has a non-finite entry");
 }
 
+/// Checks the world, view and projection matrices, each named in the message.
 inline void require_finite(std::string_view shader, const MatrixBuffer& m) {
     require_finite(shader, "the world matrix", m.world);
     require_finite(shader, "the view matrix", m.view);

@@ -25,8 +25,8 @@ namespace tessera::shaders {
 
 /// The seed's "Light view and projection matrices": light 0's camera for the shadow map.
 struct LightMatrixBuffer {
-    glm::mat4 light_view{1.0f};
-    glm::mat4 light_projection{1.0f};
+    glm::mat4 light_view{1.0f};        ///< world to light 0's view space (scene::light_view)
+    glm::mat4 light_projection{1.0f};  ///< light 0's view to clip space (scene::light_projection)
 };
 
 /// Light-clip position of a world-space point: light_projection * light_view * (p, 1).

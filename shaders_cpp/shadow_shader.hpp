@@ -24,25 +24,28 @@
 
 namespace tessera::shaders {
 
+/// The seed's ShadowShader: the cube, lit by light 0 where light 0's shadow map sees it and by
+/// the ambient colour only where it does not.
 struct ShadowShader {
-    static constexpr const char* name = "ShadowShader";
+    static constexpr const char* name = "ShadowShader";  ///< for error messages (pipeline::shader_name)
 
     /// The vertex shader's "Light position".
     struct LightPositionBuffer {
-        glm::vec3 light_position{0.0f};
+        glm::vec3 light_position{0.0f};  ///< world space: the light vector when the direction is (0, 0, 0)
     };
     /// The pixel shader's "Light ambient colour, Light diffuse colour", and the light's
     /// direction: light 0 is directional, so the light vector is -light_direction; a direction
     /// of (0, 0, 0) uses the seed's per-vertex "light position minus vertex position" instead.
     struct LightBuffer {
-        glm::vec3 ambient_colour{0.0f};
-        glm::vec3 diffuse_colour{1.0f};
-        glm::vec3 light_direction{0.0f, -1.0f, 0.0f};
+        glm::vec3 ambient_colour{0.0f};                ///< added everywhere, also in shadow
+        glm::vec3 diffuse_colour{1.0f};                ///< times the intensity where lit
+        glm::vec3 light_direction{0.0f, -1.0f, 0.0f};  ///< the way the light travels
     };
 
+    /// The vertex stage's output and the pixel stage's input.
     struct PixelIn {
         glm::vec4 position;             ///< SV_Position
-        glm::vec2 tex;
+        glm::vec2 tex;                  ///< TEXCOORD0
         glm::vec3 normal;               ///< world space
         glm::vec4 light_view_position;  ///< light 0's clip space
         glm::vec3 light_pos;            ///< light position - world position
@@ -50,13 +53,14 @@ struct ShadowShader {
 
     MatrixBuffer matrices;             ///< "World, view and projection matrices"
     LightMatrixBuffer light_matrices;  ///< "Light view and projection matrices"
-    LightPositionBuffer light_position;
-    LightBuffer light;
-    ShadowMap shadow;
+    LightPositionBuffer light_position;  ///< the vertex shader's light buffer
+    LightBuffer light;                 ///< the pixel shader's light buffer
+    ShadowMap shadow;                  ///< light 0's map, sampler and bias; nothing bound: all lit
     pipeline::TextureView texture;  ///< SCENE.md: plain white (bind a white texture)
+    /// The texture's: trilinear, wrap.
     pipeline::SamplerState sampler = trilinear_sampler(pipeline::TextureAddressMode::Wrap);
 
-    // Vertex shader.
+    /// The vertex shader: clip position, light 0's clip position, world normal, light vector.
     template <MeshVertexLike V>
     PixelIn vertex(const V& in) const {
         PixelIn out;
@@ -76,7 +80,8 @@ struct ShadowShader {
         return out;
     }
 
-    // Pixel shader.
+    /// The pixel shader: ambient, plus light 0's diffuse as far as the shadow map lets it through,
+    /// saturated, times the texture; alpha is the texture's.
     glm::vec4 pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
         using namespace pipeline::hlsl;
         // "Sets up the bias of the shadow map" (shadow.bias). "Sets the colour to the ambient

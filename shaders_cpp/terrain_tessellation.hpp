@@ -33,9 +33,10 @@ namespace tessera::shaders {
 /// filtered value kept in float; height = value * scale (SCENE.md: 8.0).
 struct HeightMap {
     pipeline::TextureView texture;  ///< nothing bound reads as 0: a flat plane
-    pipeline::SamplerState sampler = bilinear_clamp_sampler();
-    float scale = 8.0f;
+    pipeline::SamplerState sampler = bilinear_clamp_sampler();  ///< bilinear, clamp (SCENE.md)
+    float scale = 8.0f;  ///< world height of a heightmap value of 1
 
+    /// World height at uv: the filtered texel's x times scale.
     float height(glm::vec2 uv) const { return texture.SampleLevel(sampler, uv, 0.0f).x * scale; }
 };
 
@@ -43,23 +44,23 @@ struct HeightMap {
 /// the centre closer than `distance` to the camera gets `near_factor`, otherwise `far_factor`.
 /// The camera is the viewer's, also in the shadow pass.
 struct TessellationBuffer {
-    glm::vec3 camera_position{0.0f};
-    float distance = 10.0f;
-    float near_factor = 16.0f;
-    float far_factor = 2.0f;
+    glm::vec3 camera_position{0.0f};  ///< the viewer's camera, world space
+    float distance = 10.0f;           ///< world units (SCENE.md: 10)
+    float near_factor = 16.0f;        ///< the factor closer than `distance`
+    float far_factor = 2.0f;          ///< the factor at or beyond it
 };
 
 /// SV_TessFactor and SV_InsideTessFactor of a quad patch.
 struct TessellationFactors {
-    float edges[4];
-    float inside[2];
+    float edges[4];   ///< SV_TessFactor in D3D11's order: u = 0, v = 0, u = 1, v = 1
+    float inside[2];  ///< SV_InsideTessFactor along u and v
 };
 
 /// A point of the displaced surface, before a shader picks what its next stage needs.
 struct TerrainPoint {
     glm::vec4 clip;      ///< projection * view * world * position
     glm::vec3 world;     ///< world-space position (the seed's Position3D)
-    glm::vec2 tex;
+    glm::vec2 tex;       ///< the interpolated texture coordinate, where the heightmap was read
     glm::vec3 normal;    ///< interpolated control-point normal, in world space, normalised (0 if zero)
 };
 
@@ -67,30 +68,36 @@ struct TerrainPoint {
 /// surface point. TessellationQuadShader and DepthShader derive from it and add their own
 /// domain outputs and later stages.
 struct TerrainTessellation {
+    /// InputPatch<.., 4>: the draw's topology must be a 4-control-point patch list.
     static constexpr int input_control_points = 4;
+    /// [outputcontrolpoints(4)]: the hull passes the four control points through.
     static constexpr int output_control_points = 4;
+    /// [domain("quad")]: domain locations are (u, v).
     static constexpr pipeline::Domain tessellation_domain = pipeline::Domain::Quad;
+    /// [partitioning("integer")]: factors round up to whole segments.
     static constexpr pipeline::Partitioning partitioning = pipeline::Partitioning::Integer;
+    /// [outputtopology("triangle_ccw")]: with this control-point order, triangles facing up.
     static constexpr pipeline::OutputTopology output_topology = pipeline::OutputTopology::TriangleCCW;
 
-    using ControlPoint = VertexIn;
-    using InputPatch = pipeline::InputPatch<ControlPoint, 4>;
-    using OutputPatch = pipeline::OutputPatch<ControlPoint, 4>;
+    using ControlPoint = VertexIn;  ///< a control point: the mesh vertex as the vertex stage passes it
+    using InputPatch = pipeline::InputPatch<ControlPoint, 4>;    ///< the hull stage's input
+    using OutputPatch = pipeline::OutputPatch<ControlPoint, 4>;  ///< the hull's output, the domain's input
 
     MatrixBuffer matrices;          ///< the pass's: the domain's transform and the hull's frustum
-    TessellationBuffer tessellation;
-    HeightMap heightmap;
+    TessellationBuffer tessellation;  ///< the hull's distance rule
+    HeightMap heightmap;              ///< read by the hull (factors) and the domain (displacement)
 
-    // Vertex shader: "Alters nothing but is a necessary part of the shader pipeline."
+    /// The vertex shader: "Alters nothing but is a necessary part of the shader pipeline."
     template <MeshVertexLike V>
     ControlPoint vertex(const V& in) const {
         return {in.position, in.tex, in.normal};
     }
 
-    // Hull shader, per control point: passes the patch through.
+    /// The hull shader, per control point: passes the patch through.
     ControlPoint hull(const InputPatch& patch, int id) const { return patch[std::size_t(id)]; }
 
-    // Hull shader, patch constants.
+    /// The hull shader's patch-constant function: each edge's and the centre's factor from its
+    /// distance to the camera; all 0 (the tessellator culls the patch) outside the frustum.
     TessellationFactors patch_constants(const InputPatch& patch) const {
         // (Ours, not the seed's) a patch whose raised box lies wholly outside the pass's
         // frustum gets outer factor 0: the tessellator culls it.
@@ -152,7 +159,8 @@ struct TerrainTessellation {
         return outside_all != 0;
     }
 
-    // Domain shader, the part both shaders share.
+    /// The domain shader, the part both shaders share: the displaced world and clip positions,
+    /// texture coordinate and world normal at domain location uv.
     TerrainPoint surface_point(const glm::vec2& uv, const OutputPatch& patch) const {
         using pipeline::lerp;
         // "Interpolates between the four vertices and finding the correct vertex, normal and

@@ -46,9 +46,9 @@ enum class TangentRule : std::uint8_t {
 
 /// An orthonormal frame on a face.
 struct TangentFrame {
-    glm::vec3 normal;
-    glm::vec3 tangent;
-    glm::vec3 binormal;
+    glm::vec3 normal;    ///< the unit face normal: the normal map's y
+    glm::vec3 tangent;   ///< unit: the normal map's x
+    glm::vec3 binormal;  ///< unit: the normal map's z
 };
 
 /// The geometry stage's frame for the triangle p0 p1 p2 with texture coordinates t0 t1 t2.
@@ -99,54 +99,61 @@ inline TangentFrame tangent_frame(const std::array<glm::vec3, 3>& p, const std::
     return {normal, tangent, binormal};
 }
 
+/// The seed's TessellationQuadShader: the terrain, tessellated by distance, displaced by the
+/// heightmap, normal-mapped and lit by one light with light 0's shadows. Its vertex, hull and
+/// patch-constant stages are TerrainTessellation's.
 struct TessellationQuadShader : TerrainTessellation {
-    static constexpr const char* name = "TessellationQuadShader";
-    static constexpr int max_vertex_count = 3;
+    static constexpr const char* name = "TessellationQuadShader";  ///< for error messages (pipeline::shader_name)
+    static constexpr int max_vertex_count = 3;  ///< [maxvertexcount(3)]: each triangle, with its face frame
 
     /// The pixel shader's "Passed in": light ambient colour, diffuse colour, position,
     /// direction. A direction of (0, 0, 0) makes it a point light at `light_position`.
     struct LightBuffer {
-        glm::vec3 ambient_colour{0.0f};
-        glm::vec3 diffuse_colour{1.0f};
-        glm::vec3 light_position{0.0f};
+        glm::vec3 ambient_colour{0.0f};                ///< the colour without light, also in shadow
+        glm::vec3 diffuse_colour{1.0f};                ///< times the intensity and the shadow test
+        glm::vec3 light_position{0.0f};                ///< world space; used when the direction is (0, 0, 0)
         glm::vec3 light_direction{0.0f, -1.0f, 0.0f};  ///< the way the light travels
     };
 
+    /// The domain stage's output and the geometry stage's input.
     struct DomainOut {
         glm::vec4 position;             ///< SV_Position (clip space)
-        glm::vec2 tex;
-        glm::vec3 normal;
+        glm::vec2 tex;                  ///< TEXCOORD0, the plane's (0, 0) .. (1, 1)
+        glm::vec3 normal;               ///< world space; the geometry stage replaces it
         glm::vec3 position3D;           ///< world space
         glm::vec4 light_view_position;  ///< light 0's clip space, for the shadow map
     };
+    /// The geometry stage's output and the pixel stage's input: DomainOut with the face frame.
     struct PixelIn {
-        glm::vec4 position;
-        glm::vec2 tex;
-        glm::vec3 normal;
-        glm::vec3 tangent;
-        glm::vec3 binormal;
-        glm::vec3 position3D;
-        glm::vec4 light_view_position;
+        glm::vec4 position;             ///< SV_Position
+        glm::vec2 tex;                  ///< TEXCOORD0
+        glm::vec3 normal;               ///< the face normal (TangentFrame)
+        glm::vec3 tangent;              ///< the normal map's x direction
+        glm::vec3 binormal;             ///< the normal map's z direction
+        glm::vec3 position3D;           ///< world space, for the point light
+        glm::vec4 light_view_position;  ///< light 0's clip space, for the shadow map
     };
 
     // Constants (matrices, tessellation, heightmap: in TerrainTessellation).
-    LightBuffer light;
+    LightBuffer light;                 ///< the pixel shader's light buffer
     LightMatrixBuffer light_matrices;  ///< light 0's, for the shadow map
     ShadowMap shadow;                  ///< nothing bound: no shadows
-    pipeline::TextureView normal_map;
-    pipeline::TextureView texture;
+    pipeline::TextureView normal_map;  ///< tangent-space normals, sampled at tex
+    pipeline::TextureView texture;     ///< the colour texture, sampled at tex * texture_repeat
+    /// The normal map's: trilinear, clamp.
     pipeline::SamplerState normal_sampler = trilinear_sampler(pipeline::TextureAddressMode::Clamp);
+    /// The colour texture's: trilinear, wrap (it repeats).
     pipeline::SamplerState texture_sampler = trilinear_sampler(pipeline::TextureAddressMode::Wrap);
     float texture_repeat = 8.0f;  ///< the colour texture repeats this many times across the plane
-    TangentRule tangent_rule = TangentRule::TextureAligned;
+    TangentRule tangent_rule = TangentRule::TextureAligned;  ///< the geometry stage's frame
 
-    // Domain shader: the shared surface point, plus light 0's clip-space position.
+    /// The domain shader: the shared surface point, plus light 0's clip-space position.
     DomainOut domain(const TessellationFactors&, const glm::vec2& uv, const OutputPatch& patch) const {
         const TerrainPoint p = surface_point(uv, patch);
         return {p.clip, p.tex, p.normal, p.world, to_light_clip(light_matrices, glm::vec4(p.world, 1.0f))};
     }
 
-    // Geometry shader.
+    /// The geometry shader: each triangle unchanged, with its face normal, tangent and binormal.
     void geometry(const std::array<DomainOut, 3>& tri, pipeline::TriangleStream<PixelIn>& out) const {
         // Face normal, binormal and tangent (see tangent_frame).
         const TangentFrame frame =
@@ -161,7 +168,8 @@ struct TessellationQuadShader : TerrainTessellation {
         out.RestartStrip();
     }
 
-    // Pixel shader.
+    /// The pixel shader: the normal-mapped normal lit by the light (shadowed by light 0's map),
+    /// times the repeated colour texture; alpha is the texture's.
     glm::vec4 pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
         using namespace pipeline::hlsl;
         const glm::vec2 ddx_tex = quad.ddx(&PixelIn::tex);

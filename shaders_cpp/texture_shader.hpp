@@ -17,22 +17,24 @@
 
 namespace tessera::shaders {
 
+/// The seed's TextureShader: a render texture on the full-screen quad (pass 6).
 struct TextureShader {
-    static constexpr const char* name = "TextureShader";
+    static constexpr const char* name = "TextureShader";  ///< for error messages (pipeline::shader_name)
 
+    /// The vertex stage's output and the pixel stage's input.
     struct PixelIn {
         glm::vec4 position;  ///< SV_Position
-        glm::vec2 tex;
-        glm::vec3 normal;
+        glm::vec2 tex;       ///< TEXCOORD0: where the render texture is read
+        glm::vec3 normal;    ///< world space (the seed passes it on; the pixel stage does not read it)
     };
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
-    pipeline::TextureView texture;
+    pipeline::TextureView texture;  ///< the render texture shown: the blurred or the plain scene
     /// Render textures are point-sampled: drawn 1:1 on the full-screen quad, each pixel reads
     /// exactly its own texel.
     pipeline::SamplerState sampler = point_clamp_sampler();
 
-    // Vertex shader.
+    /// The vertex shader: the clip position, the texture coordinate and the world normal.
     template <MeshVertexLike V>
     PixelIn vertex(const V& in) const {
         // "Sets the w component of the input position to make it four units for the matrix
@@ -45,8 +47,8 @@ struct TextureShader {
         return {position, in.tex, world_normal(matrices, in.normal)};
     }
 
-    // Pixel shader: "Receives a texture and a sampler. Samples the colour of the texture at
-    // this pixel. Returns the texture colour."
+    /// The pixel shader: "Receives a texture and a sampler. Samples the colour of the texture at
+    /// this pixel. Returns the texture colour."
     glm::vec4 pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
         return texture.Sample(sampler, in.tex, quad.ddx(&PixelIn::tex), quad.ddy(&PixelIn::tex));
     }

@@ -10,8 +10,10 @@
 
 namespace tessera::shaders {
 
+/// The seed's VerticalBlurShader: the depth-of-field blur along y (pass 5); see BlurShader.
 struct VerticalBlurShader : BlurShader<BlurDirection::Vertical> {
-    static constexpr const char* name = "VerticalBlurShader";
+    static constexpr const char* name = "VerticalBlurShader";  ///< for error messages (pipeline::shader_name)
+    /// Throws std::invalid_argument naming the shader and the bad value (BlurShader::validate).
     void validate() const { BlurShader::validate(name); }
 };
 
