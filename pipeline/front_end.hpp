@@ -14,6 +14,7 @@ namespace tessera::pipeline {
 /// Divide by w and viewport transform (D3D11: y flips, pixel (0, 0) at the top-left corner).
 raster::ScreenVertex project(const float* clip_position, const raster::Viewport& viewport);
 
+/// What clip_and_setup dropped before setup, added up over a draw for DrawStats.
 struct FrontEndCounters {
     std::uint64_t non_finite = 0;    ///< primitives dropped for a NaN or infinite position
     std::uint64_t clipped_away = 0;  ///< primitives wholly outside the clip volume

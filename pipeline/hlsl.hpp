@@ -33,6 +33,9 @@
 #include <glm/vec4.hpp>
 
 namespace tessera::pipeline {
+/// HLSL-named helpers over GLM (see the top of pipeline/hlsl.hpp): inline, so they are also
+/// tessera::pipeline's; `using namespace tessera::pipeline::hlsl;` brings in just these. The
+/// vec2, vec3 and vec4 forms of the float functions are componentwise.
 inline namespace hlsl {
 
 using glm::cross;
@@ -41,10 +44,13 @@ using glm::dot;
 using glm::length;
 using glm::normalize;
 
+/// HLSL abs, componentwise.
+///@{
 inline float abs(float x) { return std::fabs(x); }
 inline glm::vec2 abs(const glm::vec2& v) { return {std::fabs(v.x), std::fabs(v.y)}; }
 inline glm::vec3 abs(const glm::vec3& v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}; }
 inline glm::vec4 abs(const glm::vec4& v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v.z), std::fabs(v.w)}; }
+///@}
 
 // Stamps the vec2/vec3/vec4 forms of a scalar function componentwise.
 #define TESSERA_HLSL_VEC1(name)                                                                              \
@@ -75,8 +81,10 @@ inline float saturate(float x) { return x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
 TESSERA_HLSL_VEC1(saturate)
 
 /// HLSL min and max with D3D's float rules (spec 3.1): a NaN operand gives the other operand.
+///@{
 inline float min(float a, float b) { return (a < b || b != b) ? a : b; }
 inline float max(float a, float b) { return (a > b || b != b) ? a : b; }
+///@}
 TESSERA_HLSL_VEC2(min)
 TESSERA_HLSL_VEC2(max)
 
@@ -87,9 +95,12 @@ TESSERA_HLSL_VEC3(clamp)
 /// HLSL lerp(x, y, s) = x + s * (y - x) (fxc's add + mad). lerp(x, y, 0) is exactly x.
 inline float lerp(float x, float y, float s) { return x + s * (y - x); }
 TESSERA_HLSL_VEC3(lerp)
+/// HLSL lerp with a scalar s for every component.
+///@{
 inline glm::vec2 lerp(const glm::vec2& x, const glm::vec2& y, float s) { return lerp(x, y, glm::vec2(s)); }
 inline glm::vec3 lerp(const glm::vec3& x, const glm::vec3& y, float s) { return lerp(x, y, glm::vec3(s)); }
 inline glm::vec4 lerp(const glm::vec4& x, const glm::vec4& y, float s) { return lerp(x, y, glm::vec4(s)); }
+///@}
 
 /// HLSL step(y, x): 1 where x >= y, else 0.
 inline float step(float y, float x) { return x >= y ? 1.0f : 0.0f; }
@@ -107,6 +118,7 @@ TESSERA_HLSL_VEC3(smoothstep)
 inline float pow(float x, float y) { return std::pow(x, y); }
 TESSERA_HLSL_VEC2(pow)
 
+/// HLSL sqrt (std::sqrt: a negative x gives NaN).
 inline float sqrt(float x) { return std::sqrt(x); }
 TESSERA_HLSL_VEC1(sqrt)
 
@@ -124,9 +136,11 @@ inline float fmod(float x, float y) { return std::fmod(x, y); }
 TESSERA_HLSL_VEC2(fmod)
 
 /// HLSL reflect(i, n) = i - 2 * dot(n, i) * n, n normalized.
+///@{
 inline glm::vec2 reflect(const glm::vec2& i, const glm::vec2& n) { return i - 2.0f * glm::dot(n, i) * n; }
 inline glm::vec3 reflect(const glm::vec3& i, const glm::vec3& n) { return i - 2.0f * glm::dot(n, i) * n; }
 inline glm::vec4 reflect(const glm::vec4& i, const glm::vec4& n) { return i - 2.0f * glm::dot(n, i) * n; }
+///@}
 
 /// HLSL mul(M, v): v as a column vector, M v (glm's M * v).
 template <glm::length_t C, glm::length_t R, glm::qualifier Q>
@@ -148,9 +162,11 @@ inline glm::mat<C, R, float, Q> mul(const glm::mat<K, R, float, Q>& a, const glm
 /// the pixel). Use as `if (clip_discards(a - 0.5f)) return std::nullopt;`.
 inline bool clip_discards(float x) { return x < 0.0f; }
 /// For HLSL clip(v): true if any component is < 0.
+///@{
 inline bool clip_discards(const glm::vec2& v) { return v.x < 0.0f || v.y < 0.0f; }
 inline bool clip_discards(const glm::vec3& v) { return v.x < 0.0f || v.y < 0.0f || v.z < 0.0f; }
 inline bool clip_discards(const glm::vec4& v) { return v.x < 0.0f || v.y < 0.0f || v.z < 0.0f || v.w < 0.0f; }
+///@}
 
 #undef TESSERA_HLSL_VEC1
 #undef TESSERA_HLSL_VEC2

@@ -7,15 +7,20 @@
 #include <variant>
 #include <vector>
 
+/// The programmable pipeline over raster's back end: input assembly, the stage concepts a shader
+/// is detected by, the tessellator, the front end (clip, divide, viewport), textures and
+/// samplers, HLSL-named helpers, and the Renderer that runs a shader's stages over a draw.
 namespace tessera::pipeline {
 
+/// D3D11_PRIMITIVE_TOPOLOGY's kinds (no adjacency); PatchList's count is PrimitiveTopology's.
 enum class Topology : std::uint8_t { PointList, LineList, LineStrip, TriangleList, TriangleStrip, PatchList };
 
 /// D3D11_PRIMITIVE_TOPOLOGY: a patch list carries its control-point count (1..32).
 struct PrimitiveTopology {
-    Topology kind = Topology::TriangleList;
-    int control_points = 0;
+    Topology kind = Topology::TriangleList;  ///< the kind of list or strip
+    int control_points = 0;                  ///< PatchList only: control points per patch
 
+    /// D3D11_PRIMITIVE_TOPOLOGY_N_CONTROL_POINT_PATCHLIST.
     static PrimitiveTopology patch_list(int control_points) { return {Topology::PatchList, control_points}; }
     /// Vertices per assembled primitive.
     int vertices_per_primitive() const;
@@ -38,7 +43,7 @@ struct Assembly {
     std::vector<std::uint32_t> primitives;  ///< slots into `shade`
     std::vector<std::uint32_t> slot_of;     ///< per vertex buffer entry: its slot, or none (reused)
     std::vector<std::uint32_t> sequence;    ///< per index: its slot or a strip cut (reused)
-    int vertices_per_primitive = 3;
+    int vertices_per_primitive = 3;         ///< slots per entry of `primitives`
 };
 
 /// Assembles a draw over a vertex buffer of vertex_count entries. Throws std::out_of_range

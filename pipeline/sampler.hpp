@@ -41,12 +41,16 @@ enum class Filter : std::uint8_t {
     Trilinear = MinMagMipLinear,                     ///< bilinear, blend of two mips
     ComparisonPoint = ComparisonMinMagMipPoint,      ///< one compare (shadow map, no PCF)
     ComparisonLinear = ComparisonMinMagLinearMipPoint,  ///< bilinear-weighted 2 x 2 compares (PCF)
-    ComparisonTrilinear = ComparisonMinMagMipLinear,
+    ComparisonTrilinear = ComparisonMinMagMipLinear,  ///< PCF blended across two mips
 };
 
+/// True when the filter blends two mip levels (bit 0).
 constexpr bool filter_mip_linear(Filter f) { return (unsigned(f) & 0x01u) != 0; }
+/// True when magnification is bilinear (bit 2).
 constexpr bool filter_mag_linear(Filter f) { return (unsigned(f) & 0x04u) != 0; }
+/// True when minification is bilinear (bit 4).
 constexpr bool filter_min_linear(Filter f) { return (unsigned(f) & 0x10u) != 0; }
+/// True for the Comparison* filters (bit 7), those of SampleCmp.
 constexpr bool filter_is_comparison(Filter f) { return (unsigned(f) & 0x80u) != 0; }
 
 /// D3D11_TEXTURE_ADDRESS_MODE, with D3D11's values.
@@ -67,15 +71,16 @@ using ComparisonFunc = raster::Comparison;
 /// A comparison sampler (HLSL SamplerComparisonState) is one whose filter is a Comparison*
 /// filter; SampleCmp* use `comparison_func`, the other Sample* functions ignore it.
 struct SamplerState {
-    Filter filter = Filter::MinMagMipLinear;
-    TextureAddressMode address_u = TextureAddressMode::Clamp;
-    TextureAddressMode address_v = TextureAddressMode::Clamp;
+    Filter filter = Filter::MinMagMipLinear;  ///< minification, magnification and mip filters
+    TextureAddressMode address_u = TextureAddressMode::Clamp;  ///< addressing of u outside [0, 1]
+    TextureAddressMode address_v = TextureAddressMode::Clamp;  ///< addressing of v outside [0, 1]
     float mip_lod_bias = 0.0f;  ///< added to the LOD; valid range [-16, 15.99]
-    ComparisonFunc comparison_func = ComparisonFunc::Never;
+    ComparisonFunc comparison_func = ComparisonFunc::Never;  ///< the SampleCmp test (ComparisonFunc)
     glm::vec4 border_color{1.0f, 1.0f, 1.0f, 1.0f};  ///< RGBA; only the format's channels are used
     float min_lod = -FLT_MAX;  ///< LOD clamp; if min_lod > max_lod, min_lod wins (spec 7.18.11)
-    float max_lod = FLT_MAX;
+    float max_lod = FLT_MAX;   ///< LOD clamp, the upper end
 
+    /// True for a comparison sampler (SamplerComparisonState).
     constexpr bool is_comparison() const { return filter_is_comparison(filter); }
 };
 

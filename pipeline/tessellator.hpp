@@ -43,8 +43,11 @@
 
 namespace tessera::pipeline {
 
+/// HLSL [domain]: the patch's parameter space (conventions above).
 enum class Domain { Quad, Tri, Isoline };
+/// HLSL [partitioning]: how a factor becomes segments along an edge.
 enum class Partitioning { Integer, Pow2, FractionalOdd, FractionalEven };
+/// HLSL [outputtopology]: what the tessellator's indices form.
 enum class OutputTopology { Point, Line, TriangleCW, TriangleCCW };
 
 /// What the tessellator produces for one patch.
@@ -89,12 +92,16 @@ TessellatorOutput tessellate(Domain domain, Partitioning partitioning, OutputTop
 
 /// HLSL spellings: "quad" "tri" "isoline"; "integer" "pow2" "fractional_odd"
 /// "fractional_even"; "point" "line" "triangle_cw" "triangle_ccw".
+///@{
 std::string_view to_string(Domain domain);
 std::string_view to_string(Partitioning partitioning);
 std::string_view to_string(OutputTopology topology);
+///@}
 /// Parses the HLSL spellings above (exact, lower case); nullopt for anything else.
+///@{
 std::optional<Domain> parse_domain(std::string_view text);
 std::optional<Partitioning> parse_partitioning(std::string_view text);
 std::optional<OutputTopology> parse_output_topology(std::string_view text);
+///@}
 
 }  // namespace tessera::pipeline

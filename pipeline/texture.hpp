@@ -121,7 +121,9 @@ private:
 }  // namespace detail
 
 /// A borrowed, read-only mip chain: nothing, one Surface, or a Texture2D's levels.
-/// Two words; pass and store by value.
+/// Two words; pass and store by value. It has the HLSL Texture2D methods (Load, GetDimensions,
+/// Sample, SampleLevel, SampleGrad, SampleCmp, SampleCmpLevelZero, CalculateLevelOfDetail), as
+/// the free functions Load(), Sample() and so on below, which call them.
 class TextureView : public detail::TextureMethods<TextureView> {
 public:
     /// Nothing bound: every load and sample returns 0.
@@ -138,14 +140,16 @@ public:
     /// of level 0's format, and of size max(1, size0 >> i), with at most a full chain of levels.
     explicit TextureView(std::span<const raster::Surface> chain);
 
-    bool bound() const noexcept { return count_ > 0; }
-    int mip_levels() const noexcept { return count_; }
+    bool bound() const noexcept { return count_ > 0; }  ///< false: "nothing bound"
+    int mip_levels() const noexcept { return count_; }  ///< 0 when nothing is bound
     /// Throws std::out_of_range for a level outside 0 .. mip_levels() - 1.
     const raster::Surface& level(int mip) const;
+    /// The chain, level 0 first (empty when nothing is bound).
     std::span<const raster::Surface> levels() const noexcept { return {levels_, std::size_t(count_)}; }
-    int width() const noexcept { return count_ > 0 ? levels_[0].width() : 0; }
-    int height() const noexcept { return count_ > 0 ? levels_[0].height() : 0; }
+    int width() const noexcept { return count_ > 0 ? levels_[0].width() : 0; }  ///< of level 0 (0 if none)
+    int height() const noexcept { return count_ > 0 ? levels_[0].height() : 0; }  ///< of level 0 (0 if none)
 
+    /// Itself: what the HLSL methods sample, as for Texture2D::view().
     TextureView view() const noexcept { return *this; }
 
 private:
@@ -153,7 +157,8 @@ private:
     int count_ = 0;
 };
 
-/// An owned mip chain of surfaces, all of one format; level 0 is the image.
+/// An owned mip chain of surfaces, all of one format; level 0 is the image. It has the HLSL
+/// Texture2D methods, as TextureView has.
 class Texture2D : public detail::TextureMethods<Texture2D> {
 public:
     /// No levels: views of it are "nothing bound".
@@ -174,16 +179,21 @@ public:
     /// Invalidates views of this texture.
     void generate_mips();
 
-    bool empty() const noexcept { return levels_.empty(); }
-    int mip_levels() const noexcept { return int(levels_.size()); }
-    /// Throws std::out_of_range for a level outside 0 .. mip_levels() - 1.
+    bool empty() const noexcept { return levels_.empty(); }  ///< true when it has no levels
+    int mip_levels() const noexcept { return int(levels_.size()); }  ///< 0 when empty
+    /// Throws std::out_of_range for a level outside 0 .. mip_levels() - 1. Writing a level
+    /// through the non-const form must keep its size and format.
+    ///@{
     const raster::Surface& level(int mip) const;
     raster::Surface& level(int mip);
-    int width() const noexcept { return levels_.empty() ? 0 : levels_[0].width(); }
-    int height() const noexcept { return levels_.empty() ? 0 : levels_[0].height(); }
+    ///@}
+    int width() const noexcept { return levels_.empty() ? 0 : levels_[0].width(); }  ///< of level 0 (0 if empty)
+    int height() const noexcept { return levels_.empty() ? 0 : levels_[0].height(); }  ///< of level 0 (0 if empty)
     /// Throws std::logic_error on an empty texture.
     raster::Format format() const;
 
+    /// A view of the whole chain, valid until generate_mips() or destruction (not of a
+    /// temporary, which would dangle).
     TextureView view() const& noexcept { return TextureView(*this); }
     TextureView view() const&& = delete;
 
@@ -362,27 +372,37 @@ inline float TextureMethods<Derived>::CalculateLevelOfDetailUnclamped(glm::vec2 
 // Free-function forms, texture first, as in `Sample(tex, sampler, uv, ddx_uv, ddy_uv)`.
 // `tex` may be a TextureView, a Texture2D or a raster::Surface (not a temporary).
 
+/// HLSL tex.Load(int3(x, y, mip)): the texel unfiltered; out of range gives 0 in the format's
+/// channels and the defaults (0, 0, 0, 1) in the others, as D3D11's ld does.
 inline glm::vec4 Load(const TextureView& tex, glm::ivec3 location) noexcept { return tex.Load(location); }
 
+/// HLSL tex.Sample(sampler, uv), the quad's derivatives of uv passed explicitly.
 inline glm::vec4 Sample(const TextureView& tex, const SamplerState& sampler, glm::vec2 uv, glm::vec2 ddx_uv,
                         glm::vec2 ddy_uv) noexcept {
     return tex.Sample(sampler, uv, ddx_uv, ddy_uv);
 }
 
+/// HLSL tex.SampleLevel(sampler, uv, lod): the LOD given (MipLODBias and MinLOD/MaxLOD still
+/// apply).
 inline glm::vec4 SampleLevel(const TextureView& tex, const SamplerState& sampler, glm::vec2 uv, float lod) noexcept {
     return tex.SampleLevel(sampler, uv, lod);
 }
 
+/// HLSL tex.SampleGrad(sampler, uv, ddx, ddy): derivatives the shader computed.
 inline glm::vec4 SampleGrad(const TextureView& tex, const SamplerState& sampler, glm::vec2 uv, glm::vec2 ddx_uv,
                             glm::vec2 ddy_uv) noexcept {
     return tex.SampleGrad(sampler, uv, ddx_uv, ddy_uv);
 }
 
+/// HLSL tex.SampleCmp(sampler, uv, compare_value): 1 where `compare_value func texel` passes,
+/// 0 where it fails, filtered (PCF with a linear comparison filter); derivatives explicit.
 inline float SampleCmp(const TextureView& tex, const SamplerState& sampler, glm::vec2 uv, float compare_value,
                        glm::vec2 ddx_uv, glm::vec2 ddy_uv) noexcept {
     return tex.SampleCmp(sampler, uv, compare_value, ddx_uv, ddy_uv);
 }
 
+/// HLSL tex.SampleCmpLevelZero(sampler, uv, compare_value): SampleCmp at LOD 0 (bias and
+/// clamps still apply).
 inline float SampleCmpLevelZero(const TextureView& tex, const SamplerState& sampler, glm::vec2 uv,
                                 float compare_value) noexcept {
     return tex.SampleCmpLevelZero(sampler, uv, compare_value);

@@ -19,15 +19,24 @@ inline constexpr int max_clipped_vertices = 10;
 /// Where x and y get clipped, as multiples of w: beyond these the snapped screen coordinates
 /// would leave the fixed-point range.
 struct GuardBand {
+    /// Clip-space bounds of x / w and y / w; the defaults are the viewport itself.
+    ///@{
     float x_min = -1.0f, x_max = 1.0f, y_min = -1.0f, y_max = 1.0f;
+    ///@}
 };
+/// The guard band of a viewport: x / w and y / w at which a vertex lands guard_band_pixels from
+/// the render target's origin.
 GuardBand guard_band(const Viewport& viewport);
 
 /// Room for one clipped polygon, reused across primitives so that clipping never allocates.
 struct ClipBuffer {
+    /// max_clipped_vertices vertices of max_vertex_floats floats each.
     std::array<float, max_clipped_vertices * max_vertex_floats> floats;
+    /// The floats of vertex i.
+    ///@{
     float* vertex(int i) { return floats.data() + std::size_t(i) * max_vertex_floats; }
     const float* vertex(int i) const { return floats.data() + std::size_t(i) * max_vertex_floats; }
+    ///@}
 };
 
 /// True when any of a vertex's position components is NaN or infinite.

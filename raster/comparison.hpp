@@ -5,6 +5,7 @@
 
 namespace tessera::raster {
 
+/// The comparison functions of compare(), in D3D11's order.
 enum class Comparison : std::uint8_t { Never, Less, Equal, LessEqual, Greater, NotEqual, GreaterEqual, Always };
 
 /// D3D11 compares the source (new) value against the destination (stored) value: `src OP dst`.

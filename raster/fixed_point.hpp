@@ -8,7 +8,9 @@ namespace tessera::raster {
 
 /// Vertices snap to 16.8 fixed point: 8 bits of sub-pixel precision.
 inline constexpr int subpixel_bits = 8;
+/// One pixel in fixed point.
 inline constexpr std::int64_t subpixel_one = std::int64_t(1) << subpixel_bits;
+/// Half a pixel in fixed point: a pixel's centre from its corner.
 inline constexpr std::int64_t subpixel_half = subpixel_one / 2;
 
 /// Screen coordinates are kept within +-guard_band_pixels by clipping x and y in clip space

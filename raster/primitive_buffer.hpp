@@ -13,7 +13,10 @@ namespace tessera::raster {
 
 /// Counts of what the back end received and what it kept.
 struct SetupStats {
-    std::uint64_t triangles = 0, lines = 0, points = 0;  ///< set up for rasterization
+    /// Primitives set up for rasterization, by kind.
+    ///@{
+    std::uint64_t triangles = 0, lines = 0, points = 0;
+    ///@}
     std::uint64_t culled = 0;                            ///< by facing or zero area
 };
 
@@ -29,16 +32,20 @@ public:
     /// edge_mask (bit e: v[e] to v[e + 1]), so that a clipped polygon's fan shows only its outline.
     void add_triangle(const ScreenVertex (&v)[3], const float* const (&attributes)[3], std::uint32_t primitive_id,
                       unsigned edge_mask = 7);
+    /// Sets up a line (from a line list or strip, or a wireframe edge).
     void add_line(const ScreenVertex (&v)[2], const float* const (&attributes)[2], std::uint32_t primitive_id);
+    /// Sets up a point.
     void add_point(const ScreenVertex& v, const float* attributes, std::uint32_t primitive_id);
 
     /// Appends another buffer's primitives (set up with the same attribute count), after these.
     void append(const PrimitiveBuffer& other);
 
-    int attribute_count() const { return attribute_count_; }
+    int attribute_count() const { return attribute_count_; }  ///< as given to reset()
+    /// The set-up primitives in submission order.
     std::span<const PrimitiveSetup> primitives() const { return primitives_; }
+    /// The interpolation planes of primitive p: z, 1/w, then the attributes (see the class).
     const float* planes(const PrimitiveSetup& p) const { return planes_.data() + p.attributes; }
-    const SetupStats& stats() const { return stats_; }
+    const SetupStats& stats() const { return stats_; }  ///< since reset()
 
 private:
     void push(PrimitiveSetup setup, const ScreenVertex* v, const float* const* attributes, int count,
@@ -55,11 +62,18 @@ private:
 /// Screen tiles and, per tile, the primitives that may touch it in submission order.
 class TileBins {
 public:
+    /// Tiles of 64 x 64 pixels: small enough to balance the threads, large enough to amortise a
+    /// primitive's setup over many pixels.
     static constexpr int default_tile_size = 64;
 
+    /// Sorts buffer's primitives into the tiles of a width x height target by their bounds;
+    /// throws std::invalid_argument for a tile size that is odd or below 2 (quads must not
+    /// straddle tiles).
     void bin(const PrimitiveBuffer& buffer, int width, int height, int tile_size = default_tile_size);
-    int tile_count() const { return tiles_x_ * tiles_y_; }
+    int tile_count() const { return tiles_x_ * tiles_y_; }  ///< tiles in rows, left to right
+    /// The pixels of a tile, clipped to the target.
     Rect tile_rect(int tile) const;
+    /// The indices into PrimitiveBuffer::primitives() of tile t's primitives, ascending.
     std::span<const std::uint32_t> tile(int t) const { return bins_[std::size_t(t)]; }
 
 private:

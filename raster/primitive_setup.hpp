@@ -18,6 +18,7 @@ struct ScreenVertex {
     float inv_w = 1.0f;  ///< 1 / clip-space w, for perspective-correct interpolation
 };
 
+/// Which coverage rule a set-up primitive follows.
 enum class PrimitiveKind : std::uint8_t { Triangle, Line, Point };
 
 /// What the rasterizer needs of one primitive. Triangles: edge i is opposite vertex i,
@@ -25,16 +26,22 @@ enum class PrimitiveKind : std::uint8_t { Triangle, Line, Point };
 /// the inside is positive; a sample is covered when E_i > threshold_i for all three, where the
 /// threshold (-1 or 0) applies the top-left rule. Lines keep their snapped end points.
 struct PrimitiveSetup {
-    PrimitiveKind kind = PrimitiveKind::Triangle;
-    bool front_face = true;
+    PrimitiveKind kind = PrimitiveKind::Triangle;  ///< which rule rasterizes it
+    bool front_face = true;             ///< SV_IsFrontFace (lines and points: true)
     bool x_major = true;                ///< lines: |dx| >= |dy|
     Rect bounds{};                      ///< pixels that may be covered (right, bottom exclusive)
+    /// Triangles: the edge functions' coefficients and thresholds, per edge (see above).
+    ///@{
     std::array<std::int64_t, 3> a{}, b{}, c{}, threshold{};
+    ///@}
     float inv_area2 = 0.0f;             ///< triangles: 1 / (2 * area) in fixed-point units
-    std::int64_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< lines and points: snapped end points
+    /// Lines and points: the snapped end points in 16.8 fixed point.
+    ///@{
+    std::int64_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    ///@}
     float inv_length2 = 0.0f;           ///< lines: 1 / |end - start|^2 in fixed-point units
     std::uint32_t attributes = 0;       ///< offset of this primitive's interpolation planes
-    std::uint32_t primitive_id = 0;
+    std::uint32_t primitive_id = 0;     ///< SV_PrimitiveID
 };
 
 /// Twice the signed area of a snapped triangle in 16.8 units: positive when clockwise on screen.

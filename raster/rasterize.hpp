@@ -25,7 +25,7 @@ namespace tessera::raster {
 struct QuadFragment {
     int x = 0;  ///< even
     int y = 0;  ///< even
-    unsigned mask = 0;
+    unsigned mask = 0;  ///< bit i set where lane i is covered
     std::array<float, 4> l1{};  ///< weight of vertex 1 at each lane's centre
     std::array<float, 4> l2{};  ///< weight of vertex 2 (vertex 0's is 1 - l1 - l2)
 };

@@ -12,6 +12,7 @@
 
 namespace tessera::raster {
 
+/// DXGI_FORMAT: the texel formats surfaces can hold (UNORM colour, float colour, float depth).
 enum class Format : std::uint8_t {
     R8_UNORM,
     R8G8B8A8_UNORM,
@@ -20,7 +21,9 @@ enum class Format : std::uint8_t {
     D32_FLOAT,
 };
 
+/// The DXGI name without the prefix ("R8G8B8A8_UNORM"), for messages.
 std::string_view format_name(Format format);
+/// The size of one texel of the format.
 constexpr std::size_t bytes_per_texel(Format format) {
     switch (format) {
     case Format::R8_UNORM: return 1;
@@ -31,7 +34,9 @@ constexpr std::size_t bytes_per_texel(Format format) {
     }
     return 0;
 }
+/// How many channels the format stores (1 or 4); the others read as D3D11's defaults.
 int channel_count(Format format);
+/// True for the depth formats (D32_FLOAT), which the depth test reads and writes.
 bool is_depth_format(Format format);
 
 /// D3D11 FLOAT -> UNORM8: NaN -> 0, clamp to [0, 1], then round to nearest.
@@ -40,6 +45,7 @@ inline std::uint8_t float_to_unorm8(float value) {
     const float clamped = positive < 1.0f ? positive : 1.0f;
     return std::uint8_t(clamped * 255.0f + 0.5f);
 }
+/// D3D11 UNORM8 -> FLOAT: value / 255.
 inline float unorm8_to_float(std::uint8_t value) { return float(value) * (1.0f / 255.0f); }
 
 /// The largest width or height of a surface (D3D11_REQ_TEXTURE2D_U_OR_V_DIMENSION).
@@ -54,11 +60,13 @@ public:
     /// Throws std::invalid_argument for a zero, negative or too large size.
     Surface(int width, int height, Format format);
 
-    int width() const { return width_; }
-    int height() const { return height_; }
-    Format format() const { return format_; }
+    int width() const { return width_; }     ///< in texels (0 when empty)
+    int height() const { return height_; }   ///< in texels (0 when empty)
+    Format format() const { return format_; }  ///< the texel format
+    /// True for a default-constructed surface, which has no texels.
     bool empty() const { return width_ == 0; }
 
+    /// The texel at column x, row y (in range) as vec4, converted from the format.
     // Inline: the output merger calls these per pixel.
     glm::vec4 load(int x, int y) const {
         const std::byte* p = texel_address(x, y);
@@ -81,6 +89,8 @@ public:
         }
         return {};
     }
+    /// Writes the texel at column x, row y (in range), converted to the format: UNORM channels
+    /// saturate and round, channels the format lacks are dropped.
     void store(int x, int y, const glm::vec4& value) {
         std::byte* p = texel_address(x, y);
         switch (format_) {
@@ -98,17 +108,27 @@ public:
         case Format::R32G32B32A32_FLOAT: std::memcpy(p, &value, sizeof value); break;
         }
     }
+    /// Stores value into every texel.
     void clear(const glm::vec4& value);
 
+    /// The float at (x, y) of a 32-bit float surface (D32_FLOAT, R32_FLOAT), without the format
+    /// switch: the depth test's fast path.
     float load_depth(int x, int y) const { return reinterpret_cast<const float*>(data_.data())[index(x, y)]; }
+    /// Writes the float at (x, y) of a 32-bit float surface, as load_depth reads it.
     void store_depth(int x, int y, float depth) { reinterpret_cast<float*>(data_.data())[index(x, y)] = depth; }
 
+    /// All texels' bytes, row after row (width() * bytes_per_texel(format()) bytes a row).
+    ///@{
     std::span<std::byte> bytes() { return data_; }
     std::span<const std::byte> bytes() const { return data_; }
+    ///@}
+    /// The first byte of the texel at column x, row y (in range).
+    ///@{
     std::byte* texel_address(int x, int y) { return data_.data() + index(x, y) * bytes_per_texel(format_); }
     const std::byte* texel_address(int x, int y) const {
         return data_.data() + index(x, y) * bytes_per_texel(format_);
     }
+    ///@}
 
 private:
     std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width_) + std::size_t(x); }

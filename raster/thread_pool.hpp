@@ -16,8 +16,10 @@ namespace tessera::raster {
 /// A non-owning reference to a callable (std::function would allocate for large captures).
 class TaskRef {
 public:
+    /// Refers to f, which must outlive the TaskRef; implicit, so a lambda passes as a TaskRef.
     template <class F>
     TaskRef(const F& f) : object_(&f), call_([](const void* o, std::size_t i, int w) { (*static_cast<const F*>(o))(i, w); }) {}
+    /// Calls f(index, worker).
     void operator()(std::size_t index, int worker) const { call_(object_, index, worker); }
 
 private:
@@ -25,6 +27,8 @@ private:
     void (*call_)(const void*, std::size_t, int);
 };
 
+/// The renderer's worker threads: size() - 1 threads that sleep between parallel_for calls,
+/// plus the calling thread.
 class ThreadPool {
 public:
     /// threads: how many run a parallel_for, the caller included; 0 means the hardware's
@@ -34,7 +38,7 @@ public:
     ThreadPool(const ThreadPool&) = delete;
     ThreadPool& operator=(const ThreadPool&) = delete;
 
-    int size() const { return int(workers_.size()) + 1; }
+    int size() const { return int(workers_.size()) + 1; }  ///< threads, the caller included
 
     /// Calls fn(index, worker) for every index in [0, count), worker in [0, size()), and returns
     /// when all are done. The first exception thrown by fn is rethrown here.
