@@ -13,9 +13,11 @@ if(NOT EXISTS ${log})
 endif()
 file(READ ${log} warnings)
 if(NOT warnings STREQUAL "")
+  # The log as Doxygen wrote it (message() would rewrap its lines), then the verdict.
+  execute_process(COMMAND ${CMAKE_COMMAND} -E cat ${log})
   string(REGEX MATCHALL "warning:" found "${warnings}")
   list(LENGTH found count)
-  message(FATAL_ERROR "Doxygen reported ${count} warning(s) (document the names below, see "
-                      "docs/Doxyfile.in):\n${warnings}")
+  message(FATAL_ERROR "Doxygen reported ${count} warning(s), above: document the public names "
+                      "they list with /// comments (docs/Doxyfile.in has the settings)")
 endif()
 message(STATUS "Doxygen: no warnings")

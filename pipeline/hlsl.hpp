@@ -158,7 +158,7 @@ inline glm::mat<C, R, float, Q> mul(const glm::mat<K, R, float, Q>& a, const glm
     return a * b;
 }
 
-/// For HLSL clip(x): true where the pixel is discarded, i.e. x < 0 (NaN is not < 0 and keeps
+/// For HLSL clip(x): true where the pixel is discarded: where x < 0 (NaN is not < 0 and keeps
 /// the pixel). Use as `if (clip_discards(a - 0.5f)) return std::nullopt;`.
 inline bool clip_discards(float x) { return x < 0.0f; }
 /// For HLSL clip(v): true if any component is < 0.

@@ -171,12 +171,12 @@ public:
     /// not width * height * channels.
     Texture2D(std::span<const std::uint8_t> pixels, int width, int height, int channels);
 
-    /// Replaces levels 1.. with the full chain built from level 0, as D3D11 GenerateMips: each
-    /// level max(1, floor(size / 2)) per axis down to 1 x 1, each texel the bilinear (2 x 2 box)
-    /// sample of the level above at the texel's centre, so odd sizes do not shift; the result is
-    /// stored in the format (UNORM8 rounds to nearest). Throws std::logic_error on an empty
-    /// texture and std::invalid_argument for D32_FLOAT (D3D11 cannot GenerateMips on depth).
-    /// Invalidates views of this texture.
+    /// Replaces the levels after 0 with the full chain built from level 0, as D3D11
+    /// GenerateMips: each level max(1, floor(size / 2)) per axis down to 1 x 1, each texel the
+    /// bilinear (2 x 2 box) sample of the level above at the texel's centre, so odd sizes do not
+    /// shift; the result is stored in the format (UNORM8 rounds to nearest). Throws
+    /// std::logic_error on an empty texture and std::invalid_argument for D32_FLOAT (D3D11
+    /// cannot GenerateMips on depth). Invalidates views of this texture.
     void generate_mips();
 
     bool empty() const noexcept { return levels_.empty(); }  ///< true when it has no levels
