@@ -13,19 +13,26 @@ option(TESSERA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(TESSERA_TSAN "Build with ThreadSanitizer (not together with TESSERA_SANITIZE)" OFF)
 option(TESSERA_TESTS "Build the Catch2 test suite" ON)
 option(TESSERA_BENCH "Build the Google Benchmark microbenchmarks" ON)
+option(TESSERA_EXAMPLES "Build the example programs (examples/) and their tests" ON)
 
 add_compile_options(-Wall -Wextra)
+# The sanitizer flags, kept in variables: the install test (examples/) builds an outside project
+# against the installed, instrumented libraries with the same flags.
+set(TESSERA_SANITIZER_COMPILE_FLAGS "")
+set(TESSERA_SANITIZER_LINK_FLAGS "")
 if(TESSERA_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  set(TESSERA_SANITIZER_COMPILE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  set(TESSERA_SANITIZER_LINK_FLAGS -fsanitize=address,undefined)
 endif()
 if(TESSERA_TSAN)
   if(TESSERA_SANITIZE)
     message(FATAL_ERROR "TESSERA_TSAN and TESSERA_SANITIZE cannot be combined")
   endif()
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=thread)
+  set(TESSERA_SANITIZER_COMPILE_FLAGS -fsanitize=thread -fno-omit-frame-pointer)
+  set(TESSERA_SANITIZER_LINK_FLAGS -fsanitize=thread)
 endif()
+add_compile_options(${TESSERA_SANITIZER_COMPILE_FLAGS})
+add_link_options(${TESSERA_SANITIZER_LINK_FLAGS})
 
 find_package(glm CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -33,32 +40,45 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+include(GNUInstallDirs)
 
 # D3D11 conventions for all of GLM: left-handed, clip z in [0, w].
+set(TESSERA_GLM_DEFINITIONS GLM_FORCE_LEFT_HANDED GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_XYZW_ONLY)
 add_library(tessera_glm INTERFACE)
 target_link_libraries(tessera_glm INTERFACE glm::glm)
-target_compile_definitions(tessera_glm INTERFACE GLM_FORCE_LEFT_HANDED GLM_FORCE_DEPTH_ZERO_TO_ONE
-                                                  GLM_FORCE_XYZW_ONLY)
+target_compile_definitions(tessera_glm INTERFACE ${TESSERA_GLM_DEFINITIONS})
+target_compile_features(tessera_glm INTERFACE cxx_std_20)  # every library's headers are C++20
+set_target_properties(tessera_glm PROPERTIES EXPORT_NAME glm)
 
 # One library per folder; dependencies point one way: raster <- pipeline <- shaders_cpp <- scene <- apps.
-# A folder of headers only becomes an interface library.
-function(tessera_folder_library name folder)
+# A folder of headers only becomes an interface library. Its headers install to
+# include/tessera/<folder>/, so that "raster/x.hpp" includes the same way in the tree and
+# installed; `export_name` names it in the installed package (Tessera::<export_name>).
+function(tessera_folder_library name folder export_name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  set(include_dirs $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tessera>)
   if(sources)
     add_library(${name} STATIC ${sources})
-    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    target_include_directories(${name} PUBLIC ${include_dirs})
     target_link_libraries(${name} PUBLIC ${ARGN})
   else()
     add_library(${name} INTERFACE)
-    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_include_directories(${name} INTERFACE ${include_dirs})
     target_link_libraries(${name} INTERFACE ${ARGN})
   endif()
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name})
+  install(DIRECTORY ${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tessera/${folder}
+          FILES_MATCHING PATTERN "*.hpp")
 endfunction()
 
-tessera_folder_library(tessera_raster raster tessera_glm Threads::Threads)
-tessera_folder_library(tessera_pipeline pipeline tessera_raster)
-tessera_folder_library(tessera_shaders shaders_cpp tessera_pipeline)
-tessera_folder_library(tessera_scene scene tessera_shaders PkgConfig::STB)
+tessera_folder_library(tessera_raster raster raster tessera_glm Threads::Threads)
+tessera_folder_library(tessera_pipeline pipeline pipeline tessera_raster)
+tessera_folder_library(tessera_shaders shaders_cpp shaders tessera_pipeline)
+tessera_folder_library(tessera_scene scene scene tessera_shaders PkgConfig::STB)
+# cmake --install: the libraries above as the CMake package Tessera (Tessera::tessera,
+# Tessera::scene) and as pkg-config's tessera and tessera-scene.
+include(cmake/TesseraInstall.cmake)
 
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(tessera ${app_sources})
@@ -67,6 +87,10 @@ target_link_libraries(tessera PRIVATE tessera_scene CLI11::CLI11 nlohmann_json::
 if(TESSERA_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+add_subdirectory(docs)
+if(TESSERA_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 if(TESSERA_BENCH)
   find_package(benchmark QUIET)

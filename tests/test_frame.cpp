@@ -29,6 +29,7 @@
 #include <glm/vec4.hpp>
 
 #include "cli_harness.hpp"
+#include "image_compare.hpp"
 #include "scene/assets.hpp"
 #include "scene/camera_path.hpp"
 #include "scene/frame.hpp"
@@ -123,33 +124,9 @@ scene::FrameSettings camera2() {
     return s;
 }
 
-struct Comparison {
-    double psnr = 0.0;      ///< dB over the RGB bytes; infinity when identical
-    int off_pixels = 0;     ///< pixels with a channel off by more than 8
-    int max_difference = 0;
-};
+using Comparison = test::ImageComparison;
 
-Comparison compare(const scene::Image8& a, const scene::Image8& b) {
-    REQUIRE(a.width == b.width);
-    REQUIRE(a.height == b.height);
-    REQUIRE(a.channels == 3);
-    REQUIRE(b.channels == 3);
-    Comparison c;
-    double squared = 0.0;
-    for (std::size_t p = 0; p < a.pixels.size(); p += 3) {
-        int worst = 0;
-        for (std::size_t k = 0; k < 3; ++k) {
-            const int d = std::abs(int(a.pixels[p + k]) - int(b.pixels[p + k]));
-            squared += double(d) * d;
-            worst = std::max(worst, d);
-        }
-        c.max_difference = std::max(c.max_difference, worst);
-        if (worst > 8) ++c.off_pixels;
-    }
-    const double mse = squared / double(a.pixels.size());
-    c.psnr = mse == 0.0 ? INFINITY : 10.0 * std::log10(255.0 * 255.0 / mse);
-    return c;
-}
+Comparison compare(const scene::Image8& a, const scene::Image8& b) { return test::compare_images(a, b); }
 
 /// The metric of the file comment, against tests/reference/NAME.
 void check_reference(const scene::Image8& image, const std::string& name) {
@@ -160,8 +137,8 @@ void check_reference(const scene::Image8& image, const std::string& name) {
     const Comparison c = compare(image, reference);
     INFO("PSNR " << c.psnr << " dB, " << c.off_pixels << " pixels off by more than 8/255, largest difference "
                  << c.max_difference);
-    CHECK(c.psnr >= 45.0);
-    CHECK(c.off_pixels <= 16);
+    CHECK(c.psnr >= test::reference_min_psnr);
+    CHECK(c.off_pixels <= test::reference_max_off_pixels);
 }
 
 glm::vec3 rgb(const scene::Image8& image, int x, int y) {
