@@ -258,10 +258,53 @@ inline const SamplingKernels& kernels_for(Format format, const SamplerState& ss)
     return sampling_kernels[unsigned(format)][pair];
 }
 
+/// The texel along an axis of n texels that the point filter reads at normalized coordinate
+/// u under Clamp or Wrap addressing (spec 7.18.6, 7.18.7, 7.18.9), with the kernels'
+/// arithmetic (texture.cpp) step for step, so the same bits: range reduction, s = u * n with a
+/// NaN taken as 0, floor, then the address mode.
+template <TextureAddressMode Mode>
+inline int point_texel(float u, int n) noexcept {
+    static_assert(Mode == TextureAddressMode::Clamp || Mode == TextureAddressMode::Wrap);
+    if constexpr (Mode == TextureAddressMode::Clamp) {
+        u = u <= -10.0f ? -10.0f : (u >= 10.0f ? 10.0f : u);  // NaN stays NaN
+    } else {
+        u = (u < 0.0f ? -u : u) < 8388608.0f ? u - std::floor(u) : u - u;  // whole, infinite or NaN: 0 or NaN
+    }
+    float s = u * float(n);
+    if (s != s) s = 0.0f;
+    int t = int(s);
+    if (float(t) > s) --t;  // floor: |s| <= 10 * 16384
+    if constexpr (Mode == TextureAddressMode::Clamp) return t < 0 ? 0 : (t >= n ? n - 1 : t);
+    else return t == n ? 0 : t;  // u in [0, 1]: t in [0, n]
+}
+
+/// Filters at an LOD with bias and clamps applied. Point filtering of one level in Clamp or
+/// Wrap mode on both axes (render textures read 1:1 by full-screen passes) is done here,
+/// inlined into the pixel stage; everything else goes to the format's kernel.
 inline glm::vec4 sample_lod(TextureView tex, const SamplerState& ss, glm::vec2 uv, float clamped_lod) noexcept {
     if (!tex.bound()) return glm::vec4(0.0f);
     const raster::Surface* levels = tex.levels().data();
+    const bool magnify = !(clamped_lod > 0.0f);
+    const bool one_level = magnify || tex.mip_levels() == 1;  // level 0 is the one filtered
+    const bool point = magnify ? !filter_mag_linear(ss.filter) : !filter_min_linear(ss.filter);
+    if (one_level && point && ss.address_u == ss.address_v) {
+        const raster::Surface& s = levels[0];
+        if (ss.address_u == TextureAddressMode::Clamp) {
+            return s.load(point_texel<TextureAddressMode::Clamp>(uv.x, s.width()),
+                          point_texel<TextureAddressMode::Clamp>(uv.y, s.height()));
+        }
+        if (ss.address_u == TextureAddressMode::Wrap) {
+            return s.load(point_texel<TextureAddressMode::Wrap>(uv.x, s.width()),
+                          point_texel<TextureAddressMode::Wrap>(uv.y, s.height()));
+        }
+    }
     return kernels_for(levels[0].format(), ss).sample(levels, tex.mip_levels(), ss, uv, clamped_lod);
+}
+
+/// True when the LOD cannot change what a sample of `tex` returns: one level, and the same
+/// filter for magnification and minification. Sample and SampleGrad then skip computing it.
+inline bool lod_irrelevant(TextureView tex, const SamplerState& ss) noexcept {
+    return tex.mip_levels() == 1 && filter_mag_linear(ss.filter) == filter_min_linear(ss.filter);
 }
 
 inline float sample_cmp_lod(TextureView tex, const SamplerState& ss, glm::vec2 uv, float reference,
@@ -330,6 +373,7 @@ inline glm::vec4 TextureMethods<Derived>::SampleGrad(const SamplerState& sampler
                                                      glm::vec2 ddy_uv) const noexcept {
     const TextureView tex = self();
     if (!tex.bound()) return glm::vec4(0.0f);
+    if (lod_irrelevant(tex, sampler)) return sample_lod(tex, sampler, uv, 0.0f);
     const float lod = lod_from_gradients(ddx_uv, ddy_uv, tex.width(), tex.height());
     return sample_lod(tex, sampler, uv, bias_and_clamp_lod(lod, sampler));
 }

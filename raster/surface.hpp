@@ -66,9 +66,9 @@ public:
     /// True for a default-constructed surface, which has no texels.
     bool empty() const { return width_ == 0; }
 
-    /// The texel at column x, row y (in range) as vec4, converted from the format.
-    // Inline: the output merger calls these per pixel.
-    glm::vec4 load(int x, int y) const {
+    /// The texel at column x, row y (in range) as vec4, converted from the format. Always
+    /// inlined: the output merger and the samplers call it per pixel.
+    [[gnu::always_inline]] glm::vec4 load(int x, int y) const {
         const std::byte* p = texel_address(x, y);
         switch (format_) {
         case Format::R8_UNORM: return {unorm8_to_float(std::uint8_t(p[0])), 0.0f, 0.0f, 1.0f};
@@ -91,7 +91,7 @@ public:
     }
     /// Writes the texel at column x, row y (in range), converted to the format: UNORM channels
     /// saturate and round, channels the format lacks are dropped.
-    void store(int x, int y, const glm::vec4& value) {
+    [[gnu::always_inline]] void store(int x, int y, const glm::vec4& value) {
         std::byte* p = texel_address(x, y);
         switch (format_) {
         case Format::R8_UNORM: p[0] = std::byte(float_to_unorm8(value.x)); break;

@@ -5,6 +5,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -726,6 +727,45 @@ TEST_CASE("the specialised Wrap and Clamp sampling matches the general sampling 
         }
     }
     CHECK(compared == 1600);
+}
+
+TEST_CASE("the inlined point sampling matches the format kernels bit for bit", "[texture]") {
+    using M = TextureAddressMode;
+    namespace detail = tessera::pipeline::detail;
+    std::uint32_t state = 7;
+    const auto next = [&] { return state = state * 1664525u + 1013904223u; };
+    const float specials[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity(), 0.0f, -0.0f, 1.0f, -1.0f, 10.0f, -10.5f,
+                              16777216.0f, -8388609.0f, 1.0f - FLT_EPSILON / 2.0f, 0.5f / 13.0f};
+    int compared = 0;
+    for (const Format format : {Format::R8_UNORM, Format::R8G8B8A8_UNORM, Format::R32_FLOAT,
+                                Format::R32G32B32A32_FLOAT, Format::D32_FLOAT}) {
+        Surface level0(13, 11, format);
+        for (std::byte& b : level0.bytes()) b = std::byte(next() >> 24 & 0x3f);  // finite floats too
+        Texture2D chain(level0);
+        if (format != Format::D32_FLOAT) chain.generate_mips();
+        const Texture2D single(std::move(level0));
+        for (const TextureView tex : {single.view(), chain.view()}) {
+            for (const M mode : {M::Clamp, M::Wrap}) {
+                for (const Filter filter : {Filter::Point, Filter::MinLinearMagMipPoint, Filter::ComparisonPoint}) {
+                    const SamplerState ss = sampler(filter, mode, mode);
+                    for (int i = 0; i < 400; ++i) {
+                        next();
+                        glm::vec2 uv{float(int(state >> 8) % 30000 - 15000) / 1000.0f,
+                                     float(int(next() >> 8) % 3000 - 1000) / 1000.0f};
+                        if (i < 13 * 13) uv = {specials[i % 13], specials[i / 13]};
+                        const float lod = float(int(next() >> 16) % 400 - 200) / 100.0f;  // -2 .. 2
+                        const glm::vec4 fast = tex.SampleLevel(ss, uv, lod);
+                        const glm::vec4 kernel = detail::kernels_for(format, ss).sample(
+                            tex.levels().data(), tex.mip_levels(), ss, uv, detail::bias_and_clamp_lod(lod, ss));
+                        CHECK(std::memcmp(&fast, &kernel, sizeof fast) == 0);
+                        ++compared;
+                    }
+                }
+            }
+        }
+    }
+    CHECK(compared == 5 * 2 * 2 * 3 * 400);
 }
 
 TEST_CASE("a trilinear RGBA8 sample is the blend of the two levels' bilinear samples", "[texture]") {
