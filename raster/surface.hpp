@@ -10,6 +10,10 @@
 
 #include <glm/vec4.hpp>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace tessera::raster {
 
 /// DXGI_FORMAT: the texel formats surfaces can hold (UNORM colour, float colour, float depth).
@@ -47,6 +51,22 @@ inline std::uint8_t float_to_unorm8(float value) {
 }
 /// D3D11 UNORM8 -> FLOAT: value / 255.
 inline float unorm8_to_float(std::uint8_t value) { return float(value) * (1.0f / 255.0f); }
+
+/// float_to_unorm8 of the four channels, packed little-endian (x in the low byte): one SSE2
+/// sequence on x86-64 with the same results (max with 0 takes NaN to 0 as the scalar test
+/// does; the multiply and add round the same; truncation is the conversion's).
+inline std::uint32_t float4_to_unorm8x4(const glm::vec4& value) {
+#if defined(__SSE2__)
+    __m128 v = _mm_loadu_ps(&value.x);
+    v = _mm_min_ps(_mm_max_ps(v, _mm_setzero_ps()), _mm_set1_ps(1.0f));
+    v = _mm_add_ps(_mm_mul_ps(v, _mm_set1_ps(255.0f)), _mm_set1_ps(0.5f));
+    const __m128i words = _mm_packs_epi32(_mm_cvttps_epi32(v), _mm_setzero_si128());
+    return std::uint32_t(_mm_cvtsi128_si32(_mm_packus_epi16(words, words)));
+#else
+    return std::uint32_t(float_to_unorm8(value.x)) | std::uint32_t(float_to_unorm8(value.y)) << 8 |
+           std::uint32_t(float_to_unorm8(value.z)) << 16 | std::uint32_t(float_to_unorm8(value.w)) << 24;
+#endif
+}
 
 /// The largest width or height of a surface (D3D11_REQ_TEXTURE2D_U_OR_V_DIMENSION).
 inline constexpr int max_surface_dimension = 16384;
@@ -96,10 +116,7 @@ public:
         switch (format_) {
         case Format::R8_UNORM: p[0] = std::byte(float_to_unorm8(value.x)); break;
         case Format::R8G8B8A8_UNORM: {
-            const std::uint32_t packed = std::uint32_t(float_to_unorm8(value.x)) |
-                                         std::uint32_t(float_to_unorm8(value.y)) << 8 |
-                                         std::uint32_t(float_to_unorm8(value.z)) << 16 |
-                                         std::uint32_t(float_to_unorm8(value.w)) << 24;
+            const std::uint32_t packed = float4_to_unorm8x4(value);
             std::memcpy(p, &packed, sizeof packed);
             break;
         }

@@ -1,6 +1,9 @@
 // The output merger: depth functions, blend factors and ops, write masks, scissor, formats.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "raster/output_merger.hpp"
@@ -219,4 +222,36 @@ TEST_CASE("wireframe draws a triangle's edges as aliased lines", "[output-merger
     CHECK(wire.at(3, 4) == 0);
     // Solid fill covers the interior.
     CHECK(test::cover_screen(12, 12, tri).at(3, 4) == 1);
+}
+
+TEST_CASE("UNORM8 conversion: NaN to 0, saturate, round half up; the packed form agrees", "[output-merger]") {
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    CHECK(raster::float_to_unorm8(nan) == 0);
+    CHECK(raster::float_to_unorm8(-inf) == 0);
+    CHECK(raster::float_to_unorm8(inf) == 255);
+    CHECK(raster::float_to_unorm8(-0.0f) == 0);
+    CHECK(raster::float_to_unorm8(0.5f / 255.0f) == 1);
+    CHECK(raster::float_to_unorm8(128.0f / 255.0f) == 128);
+    CHECK(raster::float_to_unorm8(1.5f) == 255);
+    // The four-channel form used by stores, against the scalar one over a dense sweep of
+    // [-0.1, 1.1] (every value near each rounding boundary) and the special values.
+    std::vector<float> values = {nan, inf, -inf, -0.0f, 0.0f, 1.0f, 2.0f, -1.0f, 1e30f, -1e30f};
+    for (int i = -2600; i <= 28600; ++i) values.push_back(float(i) / 25500.0f);
+    for (int k = 0; k <= 255; ++k) {
+        const float boundary = (float(k) + 0.5f) / 255.0f;
+        values.push_back(std::nextafter(boundary, 0.0f));
+        values.push_back(boundary);
+        values.push_back(std::nextafter(boundary, 1.0f));
+    }
+    int mismatches = 0;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        const glm::vec4 v(values[i], values[(i * 7 + 1) % values.size()], values[(i * 13 + 2) % values.size()],
+                          values[(i * 31 + 3) % values.size()]);
+        const std::uint32_t expected = std::uint32_t(raster::float_to_unorm8(v.x)) |
+                                       std::uint32_t(raster::float_to_unorm8(v.y)) << 8 |
+                                       std::uint32_t(raster::float_to_unorm8(v.z)) << 16 |
+                                       std::uint32_t(raster::float_to_unorm8(v.w)) << 24;
+        if (raster::float4_to_unorm8x4(v) != expected) ++mismatches;
+    }
+    CHECK(mismatches == 0);
 }
