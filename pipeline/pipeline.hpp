@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include <glm/fwd.hpp>
 #include <glm/vec4.hpp>
 
 #include "pipeline/front_end.hpp"
@@ -32,17 +33,17 @@ namespace tessera::pipeline {
 
 /// What OMSetRenderTargets binds: up to 8 colour targets and a depth buffer.
 struct RenderTargets {
-    std::array<raster::Surface*, raster::max_render_targets> color{};
-    raster::Surface* depth = nullptr;
+    std::array<raster::Surface*, raster::max_render_targets> color{};  ///< SV_Target0 .. 7; null: not bound
+    raster::Surface* depth = nullptr;  ///< a D32_FLOAT surface, or null for no depth buffer
 };
 
 /// The fixed-function state of a draw.
 struct PipelineState {
-    PrimitiveTopology topology{};
-    raster::Viewport viewport{};
-    raster::RasterizerState rasterizer{};
-    raster::DepthState depth{};
-    raster::BlendState blend{};
+    PrimitiveTopology topology{};         ///< IASetPrimitiveTopology: lists, strips or patch lists
+    raster::Viewport viewport{};          ///< RSSetViewports (one viewport)
+    raster::RasterizerState rasterizer{}; ///< culling, winding, scissor
+    raster::DepthState depth{};           ///< depth test and writes
+    raster::BlendState blend{};           ///< per-target blending and write masks
 };
 
 /// A viewport covering a whole target of width x height.
@@ -53,7 +54,7 @@ inline raster::Viewport full_viewport(int width, int height) {
 /// A pixel stage's colours for targets 0 .. N-1 (SV_Target0 ..).
 template <int N>
 struct PixelOutput {
-    std::array<glm::vec4, N> target{};
+    std::array<glm::vec4, N> target{};  ///< target[i] goes to render target i (SV_Target0 + i)
 };
 
 /// What a pixel stage may ask of the rasterizer besides its input: SV_IsFrontFace,
@@ -62,18 +63,25 @@ struct PixelOutput {
 template <class PixelIn>
 class PixelContext {
 public:
+    /// The context of lane `lane` (0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right) of a
+    /// quad of interpolated inputs; made by the renderer, or by tests that call a pixel stage.
     PixelContext(const std::array<PixelIn, 4>& quad, int lane, bool front_face, std::uint32_t primitive_id)
         : quad_(quad), lane_(lane), front_face_(front_face), primitive_id_(primitive_id) {}
 
+    /// SV_IsFrontFace: whether the primitive faces the viewer (lines and points always do).
     bool is_front_face() const { return front_face_; }
+    /// SV_PrimitiveID: the primitive's index in the draw (the patch's, with tessellation).
     std::uint32_t primitive_id() const { return primitive_id_; }
+    /// This pixel's lane in its 2 x 2 quad.
     int lane() const { return lane_; }
 
+    /// HLSL's ddx_fine of an input member: its right lane minus its left lane in this row.
     template <class M>
     M ddx(M PixelIn::*member) const {
         const int row = lane_ & 2;
         return quad_[std::size_t(row + 1)].*member - quad_[std::size_t(row)].*member;
     }
+    /// HLSL's ddy_fine of an input member: its bottom lane minus its top lane in this column.
     template <class M>
     M ddy(M PixelIn::*member) const {
         const int column = lane_ & 1;
@@ -89,17 +97,18 @@ private:
 
 /// Counts of a draw, for --stats and tests.
 struct DrawStats {
-    std::uint64_t vertices_shaded = 0;
+    std::uint64_t vertices_shaded = 0;  ///< vertex-stage invocations (once per distinct index)
     std::uint64_t primitives = 0;     ///< assembled (patches, with tessellation)
     std::uint64_t patches_culled = 0; ///< by the tessellator: an outer factor <= 0 or NaN
     std::uint64_t domain_points = 0;  ///< domain-stage invocations
     std::uint64_t geometry_out = 0;   ///< primitives the geometry stage emitted
     std::uint64_t non_finite = 0;     ///< dropped for a NaN or infinite position
-    std::uint64_t clipped_away = 0;
+    std::uint64_t clipped_away = 0;   ///< wholly outside the clip volume
     std::uint64_t culled = 0;         ///< by facing or zero area
     std::uint64_t rasterized = 0;     ///< triangles, lines and points set up
     std::uint64_t pixels_shaded = 0;  ///< pixel-stage invocations for covered pixels
 
+    /// Adds another draw's counts, for the totals of a pass or a frame.
     DrawStats& operator+=(const DrawStats& o);
 };
 
@@ -131,18 +140,123 @@ const glm::vec4& target_colour(const T& out, int i) {
 
 }  // namespace detail
 
-/// A stage output (and pixel-stage input): trivially copyable floats, SV_Position first.
+/// A stage output (and pixel-stage input) as the rasterizer takes it: trivially copyable floats,
+/// SV_Position first, at most raster::max_vertex_floats. (A coarse test of the size; draw()
+/// checks the members too and says what is wrong.)
 template <class T>
 concept StageVertex = std::is_trivially_copyable_v<T> && sizeof(T) >= sizeof(glm::vec4) &&
                       sizeof(T) % sizeof(float) == 0 && sizeof(T) / sizeof(float) <= raster::max_vertex_floats;
 
+/// Whether S has a vertex stage `vertex(const V&) const` for vertices of type V.
 template <class S, class V>
 concept HasVertexStage = requires(const S& s, const V& v) { s.vertex(v); };
 
+/// Whether S has a pixel stage `pixel(const P&, const PixelContext<P>&) const` (derivatives,
+/// facing and primitive id).
 template <class S, class P>
 concept HasPixelStageWithContext = requires(const S& s, const P& p, const PixelContext<P>& c) { s.pixel(p, c); };
+/// Whether S has a pixel stage for input P, with or without a PixelContext.
 template <class S, class P>
 concept HasPixelStage = HasPixelStageWithContext<S, P> || requires(const S& s, const P& p) { s.pixel(p); };
+
+namespace detail {
+
+// Whether a struct is made of floats only, without reflection: aggregate initialisation with
+// brace elision walks the leaves of nested structs and arrays in order, so T{f, f, ..., f} with
+// k probes that convert only to float leaves is well formed for the first k leaves that are
+// floats; one more probe that converts to anything is well formed exactly when a leaf follows
+// that is not.
+
+/// The leaves an interpolated struct may have: float and glm's float vectors and matrices.
+template <class U>
+inline constexpr bool is_float_leaf = std::is_same_v<U, float>;
+template <glm::length_t N, glm::qualifier Q>
+inline constexpr bool is_float_leaf<glm::vec<N, float, Q>> = true;
+template <glm::length_t C, glm::length_t R, glm::qualifier Q>
+inline constexpr bool is_float_leaf<glm::mat<C, R, float, Q>> = true;
+
+/// Converts to any float leaf and nothing else (declared only: used unevaluated).
+struct float_leaf_probe {
+    template <class U>
+        requires is_float_leaf<U>
+    operator U() const;
+};
+/// Converts to glm::vec4 only: SV_Position.
+struct position_probe {
+    template <class U>
+        requires std::is_same_v<U, glm::vec4>
+    operator U() const;
+};
+/// Converts to anything.
+struct any_probe {
+    template <class U>
+    operator U() const;
+};
+
+/// Whether T{Probe x sizeof...(I), Tail...} is well formed.
+template <class T, class Probe, class... Tail, std::size_t... I>
+constexpr bool brace_initializable(std::index_sequence<I...>) {
+    return requires { T{(void(I), Probe{})..., Tail{}...}; };
+}
+/// How many of T's leading leaves are floats (stops past raster::max_vertex_floats).
+template <class T, std::size_t K = 0>
+constexpr std::size_t leading_float_leaves() {
+    if constexpr (K > std::size_t(raster::max_vertex_floats)) return K;
+    else if constexpr (brace_initializable<T, float_leaf_probe>(std::make_index_sequence<K + 1>{})) {
+        return leading_float_leaves<T, K + 1>();
+    } else {
+        return K;
+    }
+}
+/// Whether every leaf of the aggregate T is a float leaf.
+template <class T>
+constexpr bool only_float_leaves() {
+    constexpr std::size_t k = leading_float_leaves<T>();
+    return k > 0 && !brace_initializable<T, float_leaf_probe, any_probe>(std::make_index_sequence<k>{});
+}
+
+/// What is wrong with T as the rasterizer's input, which it reads and interpolates as an array
+/// of floats with the position first.
+enum class RasterInputProblem { none, not_floats, position, size };
+
+template <class T>
+constexpr RasterInputProblem raster_input_problem() {
+    using P = RasterInputProblem;
+    if constexpr (!std::is_object_v<T> || std::is_array_v<T>) return P::not_floats;
+    else if constexpr (!std::is_trivially_copyable_v<T> || !std::is_standard_layout_v<T> ||
+                       sizeof(T) % sizeof(float) != 0 || alignof(T) != alignof(float)) {
+        return P::not_floats;
+    } else if constexpr (std::is_aggregate_v<T> && !only_float_leaves<T>()) {
+        return P::not_floats;
+    } else if constexpr (sizeof(T) < sizeof(glm::vec4) || (std::is_aggregate_v<T> && !requires { T{position_probe{}}; })) {
+        return P::position;
+    } else if constexpr (sizeof(T) / sizeof(float) > std::size_t(raster::max_vertex_floats)) {
+        return P::size;
+    } else {
+        return P::none;
+    }
+}
+
+/// The ShaderProblem of `what` as stage output T: one of the three problems starting at
+/// `not_floats` (not_floats, position, size in that order), or none.
+template <class T>
+constexpr ShaderProblem raster_input_problem_as(ShaderProblem not_floats) {
+    constexpr RasterInputProblem p = raster_input_problem<T>();
+    if constexpr (p == RasterInputProblem::none) return ShaderProblem::none;
+    else return ShaderProblem(int(not_floats) + int(p) - int(RasterInputProblem::not_floats));
+}
+
+/// What a pixel stage may return.
+template <class R>
+inline constexpr bool is_pixel_colour = std::is_same_v<R, glm::vec4>;
+template <int N>
+inline constexpr bool is_pixel_colour<PixelOutput<N>> = N >= 1 && N <= raster::max_render_targets;
+template <class R>
+inline constexpr bool is_pixel_result = is_pixel_colour<R>;
+template <class R>
+inline constexpr bool is_pixel_result<std::optional<R>> = is_pixel_colour<R>;
+
+}  // namespace detail
 
 namespace detail {
 template <class S, class P>
@@ -175,13 +289,238 @@ template <class S, class VOut>
 struct last_stage<S, VOut> {
     using type = typename TessellationTypes<S, VOut>::DomainOut;
 };
+
+/// The first problem of the pixel stage of S for input P, or none (also without a pixel stage).
+template <class S, class P>
+constexpr ShaderProblem pixel_problem() {
+    if constexpr (!declares_pixel<S>) return ShaderProblem::none;
+    else if constexpr (!HasPixelStage<S, P>) return ShaderProblem::pixel_signature;
+    else if constexpr (!is_pixel_result<std::remove_cvref_t<typename pixel_result<S, P>::type>>) {
+        return ShaderProblem::pixel_return;
+    } else {
+        return ShaderProblem::none;
+    }
+}
+
+/// The input of the geometry stage: the domain stage's output when tessellating, else the
+/// vertex stage's.
+template <class S, class VOut, bool tessellates>
+struct pre_geometry {
+    using type = VOut;
+};
+template <class S, class VOut>
+struct pre_geometry<S, VOut, true> {
+    using type = typename TessellationTypes<S, VOut>::DomainOut;
+};
+
+/// The first problem of a draw of shader S with vertices V, in the order of the list in
+/// pipeline/stages.hpp; none when draw() can go ahead.
+template <class S, class V>
+constexpr ShaderProblem draw_problem() {
+    using P = ShaderProblem;
+    if constexpr (!declares_vertex<S>) {
+        return P::no_vertex_stage;
+    } else if constexpr (!HasVertexStage<S, V>) {
+        return P::vertex_signature;
+    } else {
+        using VOut = std::decay_t<decltype(std::declval<const S&>().vertex(std::declval<const V&>()))>;
+        if constexpr (!std::is_object_v<VOut> || !std::is_trivially_copyable_v<VOut>) {
+            return P::vertex_output;
+        } else if constexpr (constexpr P t = tessellation_problem<S, VOut>(); t != P::none) {
+            return t;
+        } else {
+            constexpr bool tessellates = declares_any_tessellation<S>;
+            using Prev = typename pre_geometry<S, VOut, tessellates>::type;
+            if constexpr (constexpr P g = geometry_problem<S, Prev>(); g != P::none) {
+                return g;
+            } else {
+                constexpr bool geometry = declares_geometry<S>;
+                using Last = typename last_stage<S, VOut>::type;
+                constexpr P first = geometry ? P::geometry_output_not_floats
+                                    : tessellates ? P::domain_output_not_floats
+                                                  : P::vertex_output_not_floats;
+                if constexpr (constexpr P r = raster_input_problem_as<Last>(first); r != P::none) return r;
+                else return pixel_problem<S, Last>();
+            }
+        }
+    }
+}
+
+/// The first problem of a draw_screen_space() of shader S with vertices PixelIn, or none.
+template <class S, class PixelIn>
+constexpr ShaderProblem screen_space_problem() {
+    constexpr ShaderProblem r = raster_input_problem_as<PixelIn>(ShaderProblem::screen_vertex_not_floats);
+    if constexpr (r != ShaderProblem::none) return r;
+    else return pixel_problem<S, PixelIn>();
+}
+
+/// Compiles only when `problem` is none: otherwise one static_assert fails, whose message says
+/// what is wrong in words and is the first error the compiler prints. Returns whether `problem`
+/// is none, so that the caller instantiates nothing more after a failed check.
+template <ShaderProblem problem>
+constexpr bool report() {
+    using P = ShaderProblem;
+    static_assert(problem != P::no_vertex_stage,
+                  "Tessera: the shader has no vertex stage; define `Out vertex(const Vertex&) const`, with Out the "
+                  "struct the next stage takes");
+    static_assert(problem != P::vertex_signature,
+                  "Tessera: the shader's vertex stage cannot be called as `vertex(const Vertex&) const` with the "
+                  "draw's vertex type; check its parameter type and that it is a const method");
+    static_assert(problem != P::vertex_output,
+                  "Tessera: the vertex stage must return a trivially copyable struct (not void, no user-defined copy "
+                  "or destructor): its outputs are stored between stages");
+    static_assert(problem != P::missing_input_control_points,
+                  "Tessera: the shader defines some tessellation members but not `static constexpr int "
+                  "input_control_points`; a tessellating shader needs input_control_points, output_control_points, "
+                  "tessellation_domain, partitioning, output_topology, hull, patch_constants and domain");
+    static_assert(problem != P::missing_output_control_points,
+                  "Tessera: the shader defines some tessellation members but not `static constexpr int "
+                  "output_control_points`; a tessellating shader needs input_control_points, output_control_points, "
+                  "tessellation_domain, partitioning, output_topology, hull, patch_constants and domain");
+    static_assert(problem != P::missing_tessellation_domain,
+                  "Tessera: the shader defines some tessellation members but not `static constexpr Domain "
+                  "tessellation_domain`; a tessellating shader needs input_control_points, output_control_points, "
+                  "tessellation_domain, partitioning, output_topology, hull, patch_constants and domain");
+    static_assert(problem != P::missing_partitioning,
+                  "Tessera: the shader defines some tessellation members but not `static constexpr Partitioning "
+                  "partitioning`; a tessellating shader needs input_control_points, output_control_points, "
+                  "tessellation_domain, partitioning, output_topology, hull, patch_constants and domain");
+    static_assert(problem != P::missing_output_topology,
+                  "Tessera: the shader defines some tessellation members but not `static constexpr OutputTopology "
+                  "output_topology`; a tessellating shader needs input_control_points, output_control_points, "
+                  "tessellation_domain, partitioning, output_topology, hull, patch_constants and domain");
+    static_assert(problem != P::missing_hull,
+                  "Tessera: the shader defines some tessellation members but not the hull stage `HullOut hull(const "
+                  "InputPatch<VertexOut, input_control_points>&, int control_point_id) const`; a tessellating shader "
+                  "needs input_control_points, output_control_points, tessellation_domain, partitioning, "
+                  "output_topology, hull, patch_constants and domain");
+    static_assert(problem != P::missing_patch_constants,
+                  "Tessera: the shader defines some tessellation members but not the patch-constant stage `Constants "
+                  "patch_constants(const InputPatch<VertexOut, input_control_points>&) const`; a tessellating shader "
+                  "needs input_control_points, output_control_points, tessellation_domain, partitioning, "
+                  "output_topology, hull, patch_constants and domain");
+    static_assert(problem != P::missing_domain,
+                  "Tessera: the shader defines some tessellation members but not the domain stage `DomainOut "
+                  "domain(const Constants&, Location, const OutputPatch<HullOut, output_control_points>&) const`; a "
+                  "tessellating shader needs input_control_points, output_control_points, tessellation_domain, "
+                  "partitioning, output_topology, hull, patch_constants and domain");
+    static_assert(problem != P::control_point_counts,
+                  "Tessera: input_control_points and output_control_points must be `static constexpr int` constants "
+                  "from 1 to 32 (D3D11's patch sizes)");
+    static_assert(problem != P::tessellation_enums,
+                  "Tessera: tessellation_domain, partitioning and output_topology must be `static constexpr` constants "
+                  "of type pipeline::Domain, pipeline::Partitioning and pipeline::OutputTopology");
+    static_assert(problem != P::topology_for_domain,
+                  "Tessera: output_topology does not fit tessellation_domain: the quad and tri domains make Point, "
+                  "TriangleCW or TriangleCCW, the isoline domain Point or Line");
+    static_assert(problem != P::hull_signature,
+                  "Tessera: the hull stage cannot be called as `hull(const InputPatch<VertexOut, "
+                  "input_control_points>&, int control_point_id) const`, with VertexOut the vertex stage's output type");
+    static_assert(problem != P::hull_output,
+                  "Tessera: the hull stage must return its output control point (a struct), not void");
+    static_assert(problem != P::patch_constants_signature,
+                  "Tessera: the patch-constant stage cannot be called as `patch_constants(const InputPatch<VertexOut, "
+                  "input_control_points>&) const`, with VertexOut the vertex stage's output type");
+    static_assert(problem != P::edges_missing,
+                  "Tessera: the patch-constant stage's struct has no `edges` member: it needs `float edges[n]` "
+                  "(SV_TessFactor), n = 4 for the quad domain, 3 for tri, 2 for isoline");
+    static_assert(problem != P::edges_not_floats,
+                  "Tessera: the patch constants' `edges` (SV_TessFactor) must be an array of floats, `float edges[n]` "
+                  "or std::array<float, n>");
+    static_assert(problem != P::edges_count,
+                  "Tessera: the patch constants' `edges` (SV_TessFactor) has the wrong number of factors for "
+                  "tessellation_domain: 4 for quad, 3 for tri, 2 for isoline");
+    static_assert(problem != P::inside_missing,
+                  "Tessera: the patch-constant stage's struct has no `inside` member: the quad and tri domains need "
+                  "`float inside[m]` (SV_InsideTessFactor), m = 2 for quad, 1 for tri");
+    static_assert(problem != P::inside_not_floats,
+                  "Tessera: the patch constants' `inside` (SV_InsideTessFactor) must be an array of floats, `float "
+                  "inside[m]` or std::array<float, m>");
+    static_assert(problem != P::inside_count,
+                  "Tessera: the patch constants' `inside` (SV_InsideTessFactor) has the wrong number of factors for "
+                  "tessellation_domain: 2 for quad, 1 for tri, and no `inside` member for isoline");
+    static_assert(problem != P::domain_signature,
+                  "Tessera: the domain stage cannot be called as `domain(const Constants&, Location, const "
+                  "OutputPatch<HullOut, output_control_points>&) const`, with Constants the patch-constant stage's "
+                  "struct, HullOut the hull stage's output and Location glm::vec2 (quad, isoline) or glm::vec3 (tri)");
+    static_assert(problem != P::domain_output,
+                  "Tessera: the domain stage must return a trivially copyable struct (not void): its outputs are "
+                  "stored for the primitives that share them");
+    static_assert(problem != P::missing_geometry,
+                  "Tessera: the shader has max_vertex_count but no geometry stage `void geometry(const "
+                  "std::array<In, K>&, TriangleStream<Out>&) const` (or LineStream<Out>, PointStream<Out>)");
+    static_assert(problem != P::missing_max_vertex_count,
+                  "Tessera: the shader has a geometry stage but no `static constexpr int max_vertex_count` (HLSL's "
+                  "maxvertexcount)");
+    static_assert(problem != P::max_vertex_count_type,
+                  "Tessera: max_vertex_count must be a `static constexpr int` constant (HLSL's maxvertexcount)");
+    static_assert(problem != P::geometry_signature,
+                  "Tessera: the geometry stage must be one non-template const method `void geometry(const "
+                  "std::array<In, K>& primitive, TriangleStream<Out>& stream) const` (or LineStream<Out>, "
+                  "PointStream<Out>)");
+    static_assert(problem != P::geometry_input_vertices,
+                  "Tessera: the geometry stage takes std::array<In, K> with K = 1 (points), 2 (lines) or 3 "
+                  "(triangles)");
+    static_assert(problem != P::geometry_input_type,
+                  "Tessera: the geometry stage's input vertex type In must be the previous stage's output type (the "
+                  "domain stage's when tessellating, else the vertex stage's)");
+    static_assert(problem != P::vertex_output_not_floats,
+                  "Tessera: the vertex stage's output must be a struct of floats (float, glm::vec2/3/4, glm float "
+                  "matrices, arrays and structs of these) so that it can be interpolated; found a member that is not "
+                  "(or a base class with members, or a virtual function)");
+    static_assert(problem != P::vertex_output_position,
+                  "Tessera: the vertex stage's output goes to the rasterizer, so its first member must be the "
+                  "clip-space position SV_Position as a glm::vec4");
+    static_assert(problem != P::vertex_output_size,
+                  "Tessera: the vertex stage's output has more floats than the rasterizer carries "
+                  "(raster::max_vertex_floats, the position included)");
+    static_assert(problem != P::domain_output_not_floats,
+                  "Tessera: the domain stage's output must be a struct of floats (float, glm::vec2/3/4, glm float "
+                  "matrices, arrays and structs of these) so that it can be interpolated; found a member that is not "
+                  "(or a base class with members, or a virtual function)");
+    static_assert(problem != P::domain_output_position,
+                  "Tessera: the domain stage's output goes to the rasterizer, so its first member must be the "
+                  "clip-space position SV_Position as a glm::vec4");
+    static_assert(problem != P::domain_output_size,
+                  "Tessera: the domain stage's output has more floats than the rasterizer carries "
+                  "(raster::max_vertex_floats, the position included)");
+    static_assert(problem != P::geometry_output_not_floats,
+                  "Tessera: the geometry stage's output vertex (its stream's vertex type) must be a struct of floats "
+                  "(float, glm::vec2/3/4, glm float matrices, arrays and structs of these) so that it can be "
+                  "interpolated; found a member that is not (or a base class with members, or a virtual function)");
+    static_assert(problem != P::geometry_output_position,
+                  "Tessera: the geometry stage's output vertex goes to the rasterizer, so its first member must be "
+                  "the clip-space position SV_Position as a glm::vec4");
+    static_assert(problem != P::geometry_output_size,
+                  "Tessera: the geometry stage's output vertex has more floats than the rasterizer carries "
+                  "(raster::max_vertex_floats, the position included)");
+    static_assert(problem != P::screen_vertex_not_floats,
+                  "Tessera: draw_screen_space's vertices must be a struct of floats (float, glm::vec2/3/4, glm float "
+                  "matrices, arrays and structs of these) so that they can be interpolated; found a member that is "
+                  "not (or a base class with members, or a virtual function)");
+    static_assert(problem != P::screen_vertex_position,
+                  "Tessera: draw_screen_space's vertices must start with the screen-space position (x, y, z, w) as a "
+                  "glm::vec4");
+    static_assert(problem != P::screen_vertex_size,
+                  "Tessera: draw_screen_space's vertices have more floats than the rasterizer carries "
+                  "(raster::max_vertex_floats, the position included)");
+    static_assert(problem != P::pixel_signature,
+                  "Tessera: the pixel stage cannot be called as `pixel(const In&) const` or `pixel(const In&, const "
+                  "PixelContext<In>&) const`, with In the output type of the last stage before the rasterizer "
+                  "(geometry, else domain, else vertex)");
+    static_assert(problem != P::pixel_return,
+                  "Tessera: the pixel stage must return glm::vec4, PixelOutput<N> with N from 1 to 8, or "
+                  "std::optional of either (nullopt discards the pixel, as HLSL's clip)");
+    return problem == P::none;
+}
+
 }  // namespace detail
 
 /// How a Renderer runs: worker threads (0: the hardware's concurrency) and the edge of its
-/// square screen tiles in pixels (even).
+/// square screen tiles in pixels (a multiple of 8, 8 .. 4096).
 struct RendererOptions {
-    int threads = 0;
-    int tile_size = raster::TileBins::default_tile_size;
+    int threads = 0;                                       ///< worker threads; 0: all cores
+    int tile_size = raster::TileBins::default_tile_size;  ///< screen tile edge in pixels (a multiple of 8)
 };
 
 /// Draws with a shader: a struct with `Out vertex(const Vertex&) const` and optionally a pixel
@@ -197,11 +536,20 @@ struct RendererOptions {
 /// target written by one draw can be sampled by the next.
 class Renderer {
 public:
+    /// Starts the worker pool; throws std::invalid_argument for a tile size that is not a multiple
+    /// of 8 from 8 to 4096.
     explicit Renderer(RendererOptions options = {});
 
+    /// The number of threads that run a draw.
     int threads() const { return pool_.size(); }
+    /// The edge of the screen tiles in pixels.
     int tile_size() const { return options_.tile_size; }
 
+    /// DrawIndexed (or Draw, with an empty IndexBuffer): assembles `args` of `indices` into
+    /// `vertices` with the state's topology, runs the shader's stages and writes `targets`.
+    /// Returns the draw's counts. A shader that does not fit the pipeline is rejected at compile
+    /// time with a message naming the problem (pipeline/stages.hpp lists the checks); bad state
+    /// or targets throw std::invalid_argument before any work.
     template <class Shader, class Vertex>
     DrawStats draw(const Shader& shader, std::span<const Vertex> vertices, const IndexBuffer& indices,
                    const DrawArgs& args, const PipelineState& state, const RenderTargets& targets);
@@ -221,6 +569,14 @@ public:
                                 const PipelineState& state, const RenderTargets& targets);
 
 private:
+    /// draw() and draw_screen_space() once the shader has passed their compile-time checks.
+    template <class Shader, class Vertex>
+    DrawStats draw_checked(const Shader& shader, std::span<const Vertex> vertices, const IndexBuffer& indices,
+                           const DrawArgs& args, const PipelineState& state, const RenderTargets& targets);
+    template <class Shader, class PixelIn>
+    DrawStats draw_screen_space_checked(const Shader& shader, std::span<const PixelIn> vertices, int per,
+                                        const PipelineState& state, const RenderTargets& targets);
+
     /// Front-end work of one chunk: its own primitives, merged in chunk order.
     struct Chunk {
         raster::PrimitiveBuffer primitives;
@@ -262,7 +618,9 @@ private:
 
 /// Primitives per front-end chunk: fixed, so that the work split never depends on the threads.
 inline constexpr std::size_t primitives_per_chunk = 512;
+/// Patches per front-end chunk when tessellating (a patch makes many primitives).
 inline constexpr std::size_t patches_per_chunk = 16;
+/// Vertices per piece of the parallel vertex stage.
 inline constexpr std::size_t vertices_per_chunk = 1024;
 
 // ---------------------------------------------------------------------------------------------
@@ -270,14 +628,21 @@ inline constexpr std::size_t vertices_per_chunk = 1024;
 template <class Shader, class Vertex>
 DrawStats Renderer::draw(const Shader& shader, std::span<const Vertex> vertices, const IndexBuffer& indices,
                          const DrawArgs& args, const PipelineState& state, const RenderTargets& targets) {
-    static_assert(HasVertexStage<Shader, Vertex>,
-                  "the shader has no `vertex(const Vertex&) const` stage taking this vertex type");
+    // The shader's first problem, if any, as one message in words (pipeline/stages.hpp lists the
+    // checks); nothing else is instantiated for a shader that has one.
+    if constexpr (detail::report<detail::draw_problem<Shader, Vertex>()>()) {
+        return draw_checked(shader, vertices, indices, args, state, targets);
+    } else {
+        return DrawStats{};
+    }
+}
+
+template <class Shader, class Vertex>
+DrawStats Renderer::draw_checked(const Shader& shader, std::span<const Vertex> vertices, const IndexBuffer& indices,
+                                 const DrawArgs& args, const PipelineState& state, const RenderTargets& targets) {
     using VOut = std::decay_t<decltype(shader.vertex(std::declval<const Vertex&>()))>;
-    static_assert(std::is_trivially_copyable_v<VOut>, "a vertex stage's output must be trivially copyable");
     using Last = typename detail::last_stage<Shader, VOut>::type;
-    static_assert(StageVertex<Last>,
-                  "the last stage before the rasterizer must output trivially copyable floats with SV_Position "
-                  "(glm::vec4) first");
+    static_assert(StageVertex<Last>);
     constexpr bool tessellates = HasTessellation<Shader, VOut>;
 
     const auto [width, height] = validate_targets(targets);
@@ -406,7 +771,18 @@ DrawStats Renderer::draw(const Shader& shader, std::span<const Vertex> vertices,
 template <class Shader, class PixelIn>
 DrawStats Renderer::draw_screen_space(const Shader& shader, std::span<const PixelIn> vertices, int per,
                                       const PipelineState& state, const RenderTargets& targets) {
-    static_assert(StageVertex<PixelIn>, "pixel-stage input must be trivially copyable floats, SV_Position first");
+    // As draw(): the first problem, if any, as one message in words.
+    if constexpr (detail::report<detail::screen_space_problem<Shader, PixelIn>()>()) {
+        return draw_screen_space_checked(shader, vertices, per, state, targets);
+    } else {
+        return DrawStats{};
+    }
+}
+
+template <class Shader, class PixelIn>
+DrawStats Renderer::draw_screen_space_checked(const Shader& shader, std::span<const PixelIn> vertices, int per,
+                                              const PipelineState& state, const RenderTargets& targets) {
+    static_assert(StageVertex<PixelIn>);
     constexpr int stride = int(sizeof(PixelIn) / sizeof(float));
     if (per < 1 || per > 3) throw std::invalid_argument("screen-space primitives have 1 to 3 vertices");
     const auto [width, height] = validate_targets(targets);

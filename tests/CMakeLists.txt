@@ -9,3 +9,4 @@ target_compile_definitions(tessera_tests PRIVATE
   TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TESSERA_BINARY="$<TARGET_FILE:tessera>")
 add_dependencies(tessera_tests tessera)
 catch_discover_tests(tessera_tests)
+add_subdirectory(compile_fail)
