@@ -5,10 +5,10 @@
 #         -P cmake/TesseraInstallTest.cmake
 # 1. cmake --install BUILD_DIR --prefix WORK_DIR/prefix, and checks the layout;
 # 2. configures EXAMPLES_DIR as an outside project against that prefix only (find_package(Tessera))
-#    with the build's compiler, generator, build type and sanitizer flags, and builds example_cube;
+#    with the build's compiler, generator, build type and sanitizer flags, and builds the three
+#    examples (only them: not its compare_png, nor its tests);
 # 3. builds compare_png by hand with pkg-config's tessera-scene flags;
-# 4. runs example_cube and compares its PNG with examples/reference/cube.png.
-# Only the cube is built, to keep the test short (the other examples build the same way).
+# 4. runs each example and compares its PNG with examples/reference/<name>.png.
 cmake_minimum_required(VERSION 3.25)
 
 function(run what)
@@ -53,7 +53,9 @@ file(STRINGS ${outside}/CMakeCache.txt tessera_dir REGEX "^Tessera_DIR:")
 if(NOT tessera_dir STREQUAL "Tessera_DIR:PATH=${prefix}/${LIBDIR}/cmake/Tessera")
   message(FATAL_ERROR "install test: the outside project found another Tessera: ${tessera_dir}")
 endif()
-run("build example_cube against the package" ${CMAKE_COMMAND} --build ${outside} --target example_cube)
+set(examples cube tessellation fur)
+list(TRANSFORM examples PREPEND example_ OUTPUT_VARIABLE targets)
+run("build the examples against the package" ${CMAKE_COMMAND} --build ${outside} --target ${targets})
 
 # 3. pkg-config: the flags of tessera-scene (which requires tessera, glm and stb) build compare_png.
 set(ENV{PKG_CONFIG_PATH} ${prefix}/${LIBDIR}/pkgconfig)
@@ -72,8 +74,10 @@ run("build compare_png with pkg-config's flags"
     ${CXX_COMPILER} -std=c++20 ${sanitizer_compile} ${cflags} -I${TESTS_DIR}
     ${EXAMPLES_DIR}/reference/compare_png.cpp -o ${WORK_DIR}/compare_png ${sanitizer_link} ${libs})
 
-# 4. Run the outside build's example and compare.
-run("run example_cube" ${outside}/example_cube ${WORK_DIR}/cube.png)
-run("compare with examples/reference/cube.png"
-    ${WORK_DIR}/compare_png ${WORK_DIR}/cube.png ${EXAMPLES_DIR}/reference/cube.png)
-message(STATUS "${run_output}")
+# 4. Run the outside build's examples and compare.
+foreach(example IN LISTS examples)
+  run("run example_${example}" ${outside}/example_${example} ${WORK_DIR}/${example}.png)
+  run("compare with examples/reference/${example}.png"
+      ${WORK_DIR}/compare_png ${WORK_DIR}/${example}.png ${EXAMPLES_DIR}/reference/${example}.png)
+  message(STATUS "${run_output}")
+endforeach()

@@ -60,8 +60,8 @@ struct LitTextureShader {
         const glm::vec3 l = normalize(to_light);
         const glm::vec3 h = normalize(l + normalize(eye - in.world_position));
         const float diffuse = saturate(dot(n, l));
-        const float specular = diffuse > 0.0f ? pow(saturate(dot(n, h)), 32.0f) : 0.0f;
-        const glm::vec3 colour = glm::vec3(albedo) * (0.2f + 0.8f * diffuse) + glm::vec3(0.4f * specular);
+        const float specular = diffuse > 0.0f ? pow(saturate(dot(n, h)), 16.0f) : 0.0f;
+        const glm::vec3 colour = glm::vec3(albedo) * (0.2f + 0.8f * diffuse) + glm::vec3(0.6f * specular);
         return {colour, 1.0f};
     }
 };
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
                                    glm::radians(20.0f), glm::vec3(1.0f, 0.0f, 0.0f));
         shader.eye = {2.4f, 3.2f, -4.2f};
         shader.view_projection = examples::view_projection(shader.eye, glm::vec3(0.0f));
-        shader.to_light = {-0.5f, 1.0f, -0.8f};
+        shader.to_light = {0.2f, 1.0f, -0.6f};
         shader.texture = texture;
         shader.sampler.filter = pipeline::Filter::Trilinear;
         shader.sampler.address_u = shader.sampler.address_v = pipeline::TextureAddressMode::Wrap;

@@ -62,7 +62,9 @@ struct BezierPatchShader {
             const glm::vec4 clip = view_projection * glm::vec4(patch[std::size_t(i)].position, 1.0f);
             return glm::vec2(clip) / clip.w * glm::vec2(examples::width, examples::height) * 0.5f;
         };
-        const auto factor = [&](int a, int b) { return clamp(length(screen(a) - screen(b)) / pixels_per_segment, 1.0f, 32.0f); };
+        const auto factor = [&](int a, int b) {
+            return clamp(length(screen(a) - screen(b)) / pixels_per_segment, 1.0f, 32.0f);
+        };
         // Corners: 0 (u 0, v 0), 3 (u 1, v 0), 12 (u 0, v 1), 15 (u 1, v 1).
         Factors f{{factor(0, 12), factor(0, 3), factor(3, 15), factor(12, 15)}, {}};
         f.inside[0] = max(f.edges[1], f.edges[3]);  // along u
