@@ -108,8 +108,11 @@ void TileBins::bin(const PrimitiveBuffer& buffer, int width, int height, int til
     height_ = height;
     tiles_x_ = (width + tile_size - 1) / tile_size;
     tiles_y_ = (height + tile_size - 1) / tile_size;
-    bins_.resize(std::size_t(tiles_x_) * std::size_t(tiles_y_));
-    for (auto& b : bins_) b.clear();
+    // Bins are never dropped, so that draws into targets of different sizes (a shadow map and
+    // the screen) keep every bin's capacity and a steady-state frame allocates nothing.
+    const std::size_t count = std::size_t(tiles_x_) * std::size_t(tiles_y_);
+    if (bins_.size() < count) bins_.resize(count);
+    for (std::size_t t = 0; t < count; ++t) bins_[t].clear();
     const auto prims = buffer.primitives();
     for (std::uint32_t i = 0; i < prims.size(); ++i) {
         const Rect& r = prims[i].bounds;

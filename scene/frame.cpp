@@ -157,7 +157,6 @@ FrameRenderer::FrameRenderer(int threads, const std::filesystem::path& assets_di
 
 FrameRenderer::FrameRenderer(int threads, const Assets& assets)
     : renderer_({threads}),
-      shadow_renderer_({threads}),
       heightmap_(make_texture(assets.heightmap, false)),  // sampled at level 0 only
       normal_map_(make_texture(assets.normalmap, true)),
       terrain_texture_(make_texture(assets.terrain, true)),
@@ -377,11 +376,11 @@ const raster::Surface& FrameRenderer::render(const FrameSettings& settings, Fram
             pipeline::PipelineState p = patches, s = solid;
             p.viewport = s.viewport = pipeline::full_viewport(shadow_map_size, shadow_map_size);
             const pipeline::DrawStats t =
-                draw_mesh(shadow_renderer_, TerrainDepthOnly{&terrain_shadow}, terrain_, p, targets);
+                draw_mesh(renderer_, TerrainDepthOnly{&terrain_shadow}, terrain_, p, targets);
             pass.patches = t.primitives;
             pass.draws += t;
-            pass.draws += draw_mesh(shadow_renderer_, ObjectDepthOnly{&sphere_shadow}, sphere_, s, targets);
-            pass.draws += draw_mesh(shadow_renderer_, ObjectDepthOnly{&cube_shadow}, cube_, s, targets);
+            pass.draws += draw_mesh(renderer_, ObjectDepthOnly{&sphere_shadow}, sphere_, s, targets);
+            pass.draws += draw_mesh(renderer_, ObjectDepthOnly{&cube_shadow}, cube_, s, targets);
             return pass;
         });
     }

@@ -114,7 +114,7 @@ private:
     void resize(int width, int height);
     void update_snow(float time);
 
-    pipeline::Renderer renderer_, shadow_renderer_;
+    pipeline::Renderer renderer_;
     pipeline::Texture2D heightmap_, normal_map_, terrain_texture_, snowflake_, white_;
     Mesh terrain_, sphere_, cube_, quad_;
     glm::vec3 sphere_centre_{0.0f}, cube_centre_{0.0f};
