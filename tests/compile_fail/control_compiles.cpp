@@ -35,6 +35,11 @@ struct Nested {
     }
 };
 
+struct Final final {
+    Vertex vertex(const Vertex& v) const { return v; }
+    glm::vec4 pixel(const Vertex&) const { return glm::vec4(1.0f); }
+};
+
 struct TemplateVertex {
     template <class V>
     Vertex vertex(const V& v) const { return v; }
@@ -110,6 +115,7 @@ int main() {
     draw(Plain{});
     draw(DepthOnly{});
     draw(Nested{});
+    draw(Final{});
     draw(TemplateVertex{});
     draw(Everything{});
     draw(Tri{});
