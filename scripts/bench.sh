@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds Release and runs the microbenchmarks (extra arguments go to Google Benchmark, e.g.
-# --benchmark_filter=Fill), then prints a Markdown table with the 2-thread over 1-thread ratio.
+# --benchmark_filter=Fill, --benchmark_repetitions=5 for medians), then prints a Markdown table
+# with the 2-thread over 1-thread ratio.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -13,6 +14,11 @@ import json, re, sys
 runs = json.load(open(sys.argv[1]))["benchmarks"]
 rows, by = [], {}
 for r in runs:
+    # With --benchmark_repetitions, only the median of the repetitions is reported.
+    if r.get("run_type") == "aggregate" and r.get("aggregate_name") != "median":
+        continue
+    if r.get("run_type") != "aggregate" and any(x.get("run_type") == "aggregate" for x in runs):
+        continue
     m = re.match(r"(BM_\w+)/(\d+)", r["name"])
     if not m:
         continue
