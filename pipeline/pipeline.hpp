@@ -838,7 +838,9 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
     const auto primitives = primitives_.primitives();
 
     pool_.parallel_for(std::size_t(bins_.tile_count()), [&](std::size_t tile, int worker_index) {
-        std::uint64_t& pixels_shaded = workers_[std::size_t(worker_index)].pixels_shaded;
+        // Counted locally and added once per tile: a counter in shared memory written per pixel
+        // would bounce its cache line between the threads.
+        std::uint64_t pixels_shaded = 0;
         const raster::Rect rect = bins_.tile_rect(int(tile));
         for (const std::uint32_t index : bins_.tile(int(tile))) {
             const raster::PrimitiveSetup& prim = primitives[index];
@@ -928,6 +930,7 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
                 }
             });
         }
+        workers_[std::size_t(worker_index)].pixels_shaded += pixels_shaded;
     });
     for (const Worker& w : workers_) stats.pixels_shaded += w.pixels_shaded;
 }

@@ -43,9 +43,9 @@ Surface::Surface(int width, int height, Format format) : width_(width), height_(
 void Surface::clear(const glm::vec4& value) {
     if (empty()) return;
     store(0, 0, value);
-    const std::size_t texel = bytes_per_texel(format_);
-    for (std::size_t offset = texel; offset < data_.size(); offset += texel) {
-        std::memcpy(data_.data() + offset, data_.data(), texel);
+    // Doubling copies of the texels done so far: log2(texels) large memcpy calls.
+    for (std::size_t done = bytes_per_texel(format_); done < data_.size(); done *= 2) {
+        std::memcpy(data_.data() + done, data_.data(), std::min(done, data_.size() - done));
     }
 }
 

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <new>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -67,6 +68,20 @@ inline std::uint32_t float4_to_unorm8x4(const glm::vec4& value) {
            std::uint32_t(float_to_unorm8(value.z)) << 16 | std::uint32_t(float_to_unorm8(value.w)) << 24;
 #endif
 }
+
+/// A std::allocator on 64-byte (cache line) boundaries.
+template <class T>
+struct CacheLineAllocator {
+    using value_type = T;
+    static constexpr std::align_val_t alignment{64};
+    CacheLineAllocator() = default;
+    template <class U>
+    CacheLineAllocator(const CacheLineAllocator<U>&) noexcept {}
+    T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), alignment)); }
+    void deallocate(T* p, std::size_t n) noexcept { ::operator delete(p, n * sizeof(T), alignment); }
+    template <class U>
+    bool operator==(const CacheLineAllocator<U>&) const noexcept { return true; }
+};
 
 /// The largest width or height of a surface (D3D11_REQ_TEXTURE2D_U_OR_V_DIMENSION).
 inline constexpr int max_surface_dimension = 16384;
@@ -136,8 +151,8 @@ public:
 
     /// All texels' bytes, row after row (width() * bytes_per_texel(format()) bytes a row).
     ///@{
-    std::span<std::byte> bytes() { return data_; }
-    std::span<const std::byte> bytes() const { return data_; }
+    std::span<std::byte> bytes() { return {data_.data(), data_.size()}; }
+    std::span<const std::byte> bytes() const { return {data_.data(), data_.size()}; }
     ///@}
     /// The first byte of the texel at column x, row y (in range).
     ///@{
@@ -153,7 +168,9 @@ private:
     int width_ = 0;
     int height_ = 0;
     Format format_ = Format::R8G8B8A8_UNORM;
-    std::vector<std::byte> data_;
+    /// Texel memory on 64-byte (cache line) boundaries: with row pitches that are multiples of
+    /// 64 bytes, two threads shading neighbouring tiles never write to the same cache line.
+    std::vector<std::byte, CacheLineAllocator<std::byte>> data_;
 };
 
 }  // namespace tessera::raster
