@@ -69,6 +69,7 @@ inline std::uint32_t float4_to_unorm8x4(const glm::vec4& value) {
 #endif
 }
 
+namespace detail {
 /// A std::allocator on 64-byte (cache line) boundaries.
 template <class T>
 struct CacheLineAllocator {
@@ -82,6 +83,7 @@ struct CacheLineAllocator {
     template <class U>
     bool operator==(const CacheLineAllocator<U>&) const noexcept { return true; }
 };
+}  // namespace detail
 
 /// The largest width or height of a surface (D3D11_REQ_TEXTURE2D_U_OR_V_DIMENSION).
 inline constexpr int max_surface_dimension = 16384;
@@ -170,7 +172,7 @@ private:
     Format format_ = Format::R8G8B8A8_UNORM;
     /// Texel memory on 64-byte (cache line) boundaries: with row pitches that are multiples of
     /// 64 bytes, two threads shading neighbouring tiles never write to the same cache line.
-    std::vector<std::byte, CacheLineAllocator<std::byte>> data_;
+    std::vector<std::byte, detail::CacheLineAllocator<std::byte>> data_;
 };
 
 }  // namespace tessera::raster
