@@ -16,6 +16,7 @@ ThreadPool::ThreadPool(int threads) {
                                     std::to_string(max_threads));
     }
     if (threads == 0) threads = std::max(1, int(std::thread::hardware_concurrency()));
+    shares_ = std::make_unique<Share[]>(std::size_t(threads));
     for (int i = 1; i < threads; ++i) workers_.emplace_back([this, i] { run_worker(i); });
 }
 
@@ -28,34 +29,40 @@ ThreadPool::~ThreadPool() {
     for (auto& t : workers_) t.join();
 }
 
-void ThreadPool::drain(TaskRef job, std::size_t count, int worker) {
-    for (;;) {
-        const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
-        if (i >= count) return;
-        try {
-            job(i, worker);
-        } catch (...) {
-            std::lock_guard lock(mutex_);
-            if (!error_) error_ = std::current_exception();
-            next_.store(count, std::memory_order_relaxed);  // stop handing out work
+void ThreadPool::drain(TaskRef job, int worker) {
+    const int n = size();
+    for (int k = 0; k < n; ++k) {  // its own share first, then the others' in turn
+        Share& share = shares_[std::size_t((worker + k) % n)];
+        for (;;) {
+            const std::size_t i = share.next.fetch_add(1, std::memory_order_relaxed);
+            if (i >= share.end) break;
+            try {
+                job(i, worker);
+            } catch (...) {
+                std::lock_guard lock(mutex_);
+                if (!error_) error_ = std::current_exception();
+                stop_handing_out();
+            }
         }
     }
+}
+
+void ThreadPool::stop_handing_out() {
+    for (int w = 0; w < size(); ++w) shares_[std::size_t(w)].next.store(shares_[std::size_t(w)].end, std::memory_order_relaxed);
 }
 
 void ThreadPool::run_worker(int worker) {
     std::uint64_t seen = 0;
     for (;;) {
         const TaskRef* job;
-        std::size_t count;
         {
             std::unique_lock lock(mutex_);
             wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
             if (stopping_) return;
             seen = generation_;
             job = job_;
-            count = count_;
         }
-        drain(*job, count, worker);
+        drain(*job, worker);
         {
             std::lock_guard lock(mutex_);
             // Every worker reports every generation, so none can still be in an old job when the
@@ -74,14 +81,17 @@ void ThreadPool::parallel_for(std::size_t count, TaskRef fn) {
     {
         std::lock_guard lock(mutex_);
         job_ = &fn;
-        count_ = count;
-        next_.store(0, std::memory_order_relaxed);
+        const std::size_t n = std::size_t(size());
+        for (std::size_t w = 0; w < n; ++w) {
+            shares_[w].next.store(count * w / n, std::memory_order_relaxed);
+            shares_[w].end = count * (w + 1) / n;
+        }
         error_ = nullptr;
         finished_ = 0;
         ++generation_;
     }
     wake_.notify_all();
-    drain(fn, count, 0);
+    drain(fn, 0);
     std::exception_ptr error;
     {
         std::unique_lock lock(mutex_);

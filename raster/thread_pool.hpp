@@ -1,5 +1,6 @@
-// A small pool of worker threads that lives as long as its renderer: parallel_for hands out
-// indices dynamically, and the caller works too. Work is split into pieces whose results do not
+// A small pool of worker threads that lives as long as its renderer: parallel_for gives each
+// thread a contiguous share of the indices and lets threads that finish take from the others,
+// and the caller works too. Work is split into pieces whose results do not
 // depend on which thread ran them, which is what keeps frames bit-identical for any count.
 #pragma once
 
@@ -7,6 +8,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -46,14 +48,22 @@ public:
 
 private:
     void run_worker(int worker);
-    void drain(TaskRef job, std::size_t count, int worker);
+    void drain(TaskRef job, int worker);
+    void stop_handing_out();
 
     std::vector<std::thread> workers_;
     std::mutex mutex_;
     std::condition_variable wake_, done_;
     const TaskRef* job_ = nullptr;
-    std::size_t count_ = 0;
-    std::atomic<std::size_t> next_{0};
+    /// Each thread's share of a parallel_for's indices: a contiguous range it runs first, from
+    /// the front, and that the others take from (also from the front) once theirs is done. The
+    /// same thread gets the same indices draw after draw (the same tiles, whose target memory
+    /// then stays in its cache) while the work still balances.
+    struct alignas(64) Share {
+        std::atomic<std::size_t> next{0};
+        std::size_t end = 0;
+    };
+    std::unique_ptr<Share[]> shares_;
     std::size_t finished_ = 0;  ///< workers done with the current generation
     std::uint64_t generation_ = 0;
     bool stopping_ = false;
