@@ -1,5 +1,7 @@
 #include "pipeline/pipeline.hpp"
 
+#include <algorithm>
+
 namespace tessera::pipeline {
 
 DrawStats& DrawStats::operator+=(const DrawStats& o) {
@@ -37,6 +39,22 @@ void Renderer::prepare_chunks(std::size_t count, int attribute_count, const rast
 }
 
 void Renderer::merge_chunks(std::size_t count, DrawStats& stats) {
+    // Which worker runs which chunk varies, so each worker's scratch is grown to the largest any
+    // worker needed: otherwise a worker could first meet a larger patch many frames in, and a
+    // steady-state frame would still allocate now and then.
+    std::size_t points = 0, indices = 0, domain_out = 0, emitted = 0;
+    for (const Worker& w : workers_) {
+        points = std::max(points, w.tessellated.points.capacity());
+        indices = std::max(indices, w.tessellated.indices.capacity());
+        domain_out = std::max(domain_out, w.domain_out.size());
+        emitted = std::max(emitted, w.emitted.size());
+    }
+    for (Worker& w : workers_) {
+        w.tessellated.points.reserve(points);
+        w.tessellated.indices.reserve(indices);
+        if (w.domain_out.size() < domain_out) w.domain_out.resize(domain_out);
+        if (w.emitted.size() < emitted) w.emitted.resize(emitted);
+    }
     for (std::size_t c = 0; c < count; ++c) {
         const Chunk& chunk = chunks_[c];
         primitives_.append(chunk.primitives);
