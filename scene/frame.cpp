@@ -99,10 +99,8 @@ struct ObjectDepthOnly {
     }
 };
 
-std::string describe_int(const char* what, int value, const char* requirement) {
-    return std::string("frame settings: ") + what + " is " + std::to_string(value) + ", " + requirement;
-}
-std::string describe_float(const char* what, float value, const char* requirement) {
+template <class Value>
+std::string describe(const char* what, Value value, const char* requirement) {
     return std::string("frame settings: ") + what + " is " + std::to_string(value) + ", " + requirement;
 }
 
@@ -110,15 +108,15 @@ std::string describe_float(const char* what, float value, const char* requiremen
 
 void FrameSettings::validate() const {
     const auto size_ok = [](int v) { return v >= 1 && v <= raster::max_surface_dimension; };
-    if (!size_ok(width)) throw std::invalid_argument(describe_int("the width", width, "must be in 1 .. 16384"));
-    if (!size_ok(height)) throw std::invalid_argument(describe_int("the height", height, "must be in 1 .. 16384"));
-    if (!std::isfinite(time)) throw std::invalid_argument(describe_float("the time", time, "must be finite"));
+    if (!size_ok(width)) throw std::invalid_argument(describe("the width", width, "must be in 1 .. 16384"));
+    if (!size_ok(height)) throw std::invalid_argument(describe("the height", height, "must be in 1 .. 16384"));
+    if (!std::isfinite(time)) throw std::invalid_argument(describe("the time", time, "must be finite"));
     if (!(tessellation_distance >= 0.0f) || !std::isfinite(tessellation_distance))
         throw std::invalid_argument(
-            describe_float("the tessellation distance", tessellation_distance, "must be finite and >= 0"));
+            describe("the tessellation distance", tessellation_distance, "must be finite and >= 0"));
     for (const float f : {near_factor, far_factor}) {
         if (!(f >= 1.0f && f <= 64.0f))
-            throw std::invalid_argument(describe_float("a tessellation factor", f, "must be in [1, 64]"));
+            throw std::invalid_argument(describe("a tessellation factor", f, "must be in [1, 64]"));
     }
 }
 
@@ -202,7 +200,7 @@ void FrameRenderer::update_snow(float time) {
 }
 
 std::span<const MeshVertex> FrameRenderer::snow_at(float time) {
-    if (!std::isfinite(time)) throw std::invalid_argument(describe_float("the snow time", time, "must be finite"));
+    if (!std::isfinite(time)) throw std::invalid_argument(describe("the snow time", time, "must be finite"));
     update_snow(time);
     return snow_;
 }
@@ -427,31 +425,23 @@ const raster::Surface& FrameRenderer::render(const FrameSettings& settings, Fram
     });
 
     // 4. and 5. The depth-of-field blur, along x then y.
+    // Passes 4 to 6 draw the full-screen quad into one colour target.
+    const auto full_screen = [&](const auto& shader, raster::Surface& target) {
+        pipeline::RenderTargets targets;
+        targets.color[0] = &target;
+        PassStats pass;
+        pass.draws = draw_mesh(renderer_, shader, quad_, quad, targets);
+        return pass;
+    };
     if (settings.depth_of_field) {
-        run_pass(stats, "horizontal blur", [&] {
-            pipeline::RenderTargets targets;
-            targets.color[0] = &blur_h_;
-            PassStats pass;
-            pass.draws = draw_mesh(renderer_, horizontal, quad_, quad, targets);
-            return pass;
-        });
-        run_pass(stats, "vertical blur", [&] {
-            pipeline::RenderTargets targets;
-            targets.color[0] = &blur_v_;
-            PassStats pass;
-            pass.draws = draw_mesh(renderer_, vertical, quad_, quad, targets);
-            return pass;
-        });
+        run_pass(stats, "horizontal blur", [&] { return full_screen(horizontal, blur_h_); });
+        run_pass(stats, "vertical blur", [&] { return full_screen(vertical, blur_v_); });
     }
 
     // 6. The result on the full-screen quad into the back buffer.
     run_pass(stats, "back buffer", [&] {
         back_buffer_.clear(clear_colour);
-        pipeline::RenderTargets targets;
-        targets.color[0] = &back_buffer_;
-        PassStats pass;
-        pass.draws = draw_mesh(renderer_, present, quad_, quad, targets);
-        return pass;
+        return full_screen(present, back_buffer_);
     });
     return back_buffer_;
 }

@@ -93,8 +93,7 @@ public:
     /// std::invalid_argument naming a bad setting before any work starts.
     const raster::Surface& render(const FrameSettings& settings, FrameStats* stats = nullptr);
 
-    /// The renderer of the frame-sized passes (the shadow map has its own, so that each keeps
-    /// its tile bins and arenas at their steady size).
+    /// The renderer every pass of the frame draws with (the shadow map included).
     pipeline::Renderer& renderer() { return renderer_; }
 
     // The intermediate targets of the last frame, for tests and debugging views.

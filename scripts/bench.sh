@@ -13,11 +13,10 @@ python3 - "$out" <<'PY'
 import json, re, sys
 runs = json.load(open(sys.argv[1]))["benchmarks"]
 rows, by = [], {}
+# With --benchmark_repetitions, only the median of the repetitions is reported.
+repeated = any(r.get("run_type") == "aggregate" for r in runs)
 for r in runs:
-    # With --benchmark_repetitions, only the median of the repetitions is reported.
-    if r.get("run_type") == "aggregate" and r.get("aggregate_name") != "median":
-        continue
-    if r.get("run_type") != "aggregate" and any(x.get("run_type") == "aggregate" for x in runs):
+    if (r.get("aggregate_name") != "median") if repeated else r.get("run_type") == "aggregate":
         continue
     m = re.match(r"(BM_\w+)/(\d+)", r["name"])
     if not m:
