@@ -23,6 +23,62 @@
 
 namespace tessera::pipeline {
 
+namespace detail {
+
+/// The depth test of the covered lanes `mask` of the quad at (x, y), even (lane i at x + (i & 1),
+/// y + (i >> 1)), against `target`: D3D11's `depth OP stored` with `depth` clamped to
+/// [min_depth, max_depth]. Returns the lanes that pass; with `write`, stores their depths (only
+/// theirs: a quad's other lanes may lie outside the tile, another thread's). Four lanes at once,
+/// the same bits as raster::compare lane by lane.
+inline unsigned depth_test_quad(raster::Surface& target, raster::Comparison func, bool write, float min_depth,
+                                float max_depth, int x, int y, Lanes<4> z, unsigned mask) {
+    const Lanes<4> d = select(z < min_depth, Lanes<4>(min_depth), select(z > max_depth, Lanes<4>(max_depth), z));
+    float stored[4];
+    float* rows[2] = {nullptr, nullptr};
+    if (x + 1 < target.width() && y + 1 < target.height()) {
+        rows[0] = reinterpret_cast<float*>(target.texel_address(x, y));
+        rows[1] = reinterpret_cast<float*>(target.texel_address(x, y + 1));
+        std::memcpy(stored, rows[0], 2 * sizeof(float));
+        std::memcpy(stored + 2, rows[1], 2 * sizeof(float));
+    } else {  // at the target's right or bottom edge: the lanes beyond it are not covered
+        for (int lane = 0; lane < 4; ++lane) {
+            stored[lane] = mask & (1u << lane) ? target.load_depth(x + (lane & 1), y + (lane >> 1)) : 0.0f;
+        }
+    }
+    Lanes<4> old;
+    std::memcpy(&old, stored, sizeof old);
+    unsigned pass = 0;
+    switch (func) {
+    case raster::Comparison::Never: pass = 0; break;
+    case raster::Comparison::Less: pass = (d < old).bits(); break;
+    case raster::Comparison::Equal: pass = (d == old).bits(); break;
+    case raster::Comparison::LessEqual: pass = (d <= old).bits(); break;
+    case raster::Comparison::Greater: pass = (d > old).bits(); break;
+    case raster::Comparison::NotEqual: pass = (d != old).bits(); break;
+    case raster::Comparison::GreaterEqual: pass = (d >= old).bits(); break;
+    case raster::Comparison::Always: pass = 15u; break;
+    }
+    pass &= mask;
+    if (write) {
+        for (unsigned m = pass; m; m &= m - 1) {
+            const int lane = __builtin_ctz(m);
+            target.store_depth(x + (lane & 1), y + (lane >> 1), d[lane]);
+        }
+    }
+    return pass;
+}
+
+/// The four lanes of plane `plane` (a + b l1 + c l2) of `planes` at a quad's barycentrics.
+inline Lanes<4> eval_plane_quad(const float* planes, int plane, const raster::QuadFragment& q) {
+    Lanes<4> l1, l2;
+    std::memcpy(&l1, q.l1.data(), sizeof l1);
+    std::memcpy(&l2, q.l2.data(), sizeof l2);
+    const float* p = planes + plane * 3;
+    return Lanes<4>(p[0]) + l1 * p[1] + l2 * p[2];
+}
+
+}  // namespace detail
+
 /// Shades the primitives `indices` of `setup` inside `rect` (one tile) with the shader's pixel
 /// stage (depth only without one) and writes `targets`. Returns the pixels shaded (covered
 /// pixels that reached the pixel stage, or passed early depth without one).
@@ -69,9 +125,8 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
             unsigned mask = q.mask;
             // Early depth, before any interpolation: without discard the order cannot be observed.
             if (depth && !may_discard) {
-                for (int lane = 0; lane < 4; ++lane) {
-                    if ((mask & (1u << lane)) && !depth_passes(lane)) mask &= ~(1u << lane);
-                }
+                mask = detail::depth_test_quad(*depth, state.depth.func, depth_writes, min_depth, max_depth, q.x, q.y,
+                                               detail::eval_plane_quad(planes, 0, q), mask);
             }
             if (mask == 0) return;
             // Planes across the four lanes (vectorisable), then gathered into each lane's input.
@@ -228,17 +283,8 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
             unsigned m = q.mask;
             // Early depth, as in shade_tile (the lane stage cannot discard).
             if (depth) {
-                for (int lane = 0; lane < 4; ++lane) {
-                    if (!(m & (1u << lane))) continue;
-                    const float z = planes[0] + q.l1[std::size_t(lane)] * planes[1] + q.l2[std::size_t(lane)] * planes[2];
-                    const float d = z < min_depth ? min_depth : (z > max_depth ? max_depth : z);
-                    const int x = q.x + (lane & 1), y = q.y + (lane >> 1);
-                    if (!raster::compare(state.depth.func, d, depth->load_depth(x, y))) {
-                        m &= ~(1u << lane);
-                    } else if (depth_writes) {
-                        depth->store_depth(x, y, d);
-                    }
-                }
+                m = detail::depth_test_quad(*depth, state.depth.func, depth_writes, min_depth, max_depth, q.x, q.y,
+                                            detail::eval_plane_quad(planes, 0, q), m);
             }
             if (m == 0) return;
             qx[count] = q.x;
