@@ -141,7 +141,8 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
             }
             for (int k = 0; k < attribute_count; ++k) {
                 for (int lane = 0; lane < 4; ++lane) {
-                    across[std::size_t(4 + k)][std::size_t(lane)] = eval(2 + k, lane) * w[std::size_t(lane)];
+                    const float value = eval(2 + k, lane);
+                    across[std::size_t(4 + k)][std::size_t(lane)] = prim.affine ? value : value * w[std::size_t(lane)];
                 }
             }
             std::array<std::array<float, stride>, 4> lanes;
@@ -197,16 +198,21 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
 template <class P, int N>
 using WidePixelIn = RebindLanes<P, Lanes<N>>;
 
+/// A lane pixel stage's result on N lanes: the N lanes' colours (one target), or those with the
+/// lanes kept (a stage that may discard).
+template <class R, int N>
+concept LaneColour = std::same_as<R, LaneVec<4, Lanes<N>>> || std::same_as<R, LaneDiscard<LaneVec<4, Lanes<N>>, N>>;
+
 /// Whether S's pixel stage runs on N lanes for input P: P is T<float> for a struct template T,
-/// and `pixel(const T<Lanes<N>>&[, const PixelContext<T<Lanes<N>>>&]) const` returns the N lanes'
-/// colours (one target, no discard).
+/// and `pixel(const T<Lanes<N>>&[, const PixelContext<T<Lanes<N>>>&]) const` returns a
+/// LaneColour.
 template <class S, class P, int N>
 concept HasLanePixelStage =
     !std::is_void_v<WidePixelIn<P, N>> && sizeof(WidePixelIn<P, N>) == sizeof(P) * std::size_t(N) &&
     (requires(const S& s, const WidePixelIn<P, N>& in, const PixelContext<WidePixelIn<P, N>>& c) {
-        { s.pixel(in, c) } -> std::same_as<LaneVec<4, Lanes<N>>>;
+        { s.pixel(in, c) } -> LaneColour<N>;
     } || requires(const S& s, const WidePixelIn<P, N>& in) {
-        { s.pixel(in) } -> std::same_as<LaneVec<4, Lanes<N>>>;
+        { s.pixel(in) } -> LaneColour<N>;
     });
 
 /// shade_tile with the pixel stage on N lanes: the covered quads of a primitive are gathered N / 4
@@ -222,6 +228,7 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
     using Wide = WidePixelIn<PixelIn, N>;
     constexpr int stride = int(sizeof(PixelIn) / sizeof(float));
     constexpr int quads = N / 4;
+    constexpr bool may_discard = !std::is_same_v<typename detail::pixel_result<Shader, Wide>::type, LaneVec<4, F>>;
     raster::Surface* depth = state.depth.enable ? targets.depth : nullptr;
     const bool depth_writes = depth && state.depth.write;
     const float min_depth = state.viewport.min_depth, max_depth = state.viewport.max_depth;
@@ -250,7 +257,8 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
                 return F(p[0]) + b1 * p[1] + b2 * p[2];
             };
             F across[stride];
-            const F w = F(1.0f) / eval(1);
+            // Affine: 1 / w is the constant plane[3] (its steps are 0), the same bits as evaluated.
+            const F w = prim.affine ? F(1.0f / planes[3]) : F(1.0f) / eval(1);
             for (int i = 0; i < N; ++i) {
                 const int q = i < count * 4 ? i >> 2 : 0;
                 across[0][i] = float(qx[q] + (i & 1)) + 0.5f;
@@ -258,10 +266,14 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
             }
             across[2] = eval(0);
             across[3] = w;
-            for (int k = 4; k < stride; ++k) across[k] = eval(k - 2) * w;
+            if (prim.affine) {  // its w all equal: no divide (SetupBuffer)
+                for (int k = 4; k < stride; ++k) across[k] = eval(k - 2);
+            } else {
+                for (int k = 4; k < stride; ++k) across[k] = eval(k - 2) * w;
+            }
             Wide in;
             std::memcpy(&in, across, sizeof in);
-            const LaneVec<4, F> colour = [&] {
+            const auto result = [&] {
                 if constexpr (requires(const PixelContext<Wide>& c) { shader.pixel(in, c); }) {
                     return shader.pixel(in, PixelContext<Wide>(in, prim.front_face, prim.primitive_id));
                 } else {
@@ -269,11 +281,31 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
                 }
             }();
             pixels_shaded += unsigned(__builtin_popcount(mask));
+            unsigned keep = mask;
+            const LaneVec<4, F>* colour = nullptr;
+            if constexpr (may_discard) {
+                colour = &result.value;
+                keep &= result.kept.bits();
+                // The late depth test of what is kept, quad by quad (they do not overlap).
+                if (depth) {
+                    unsigned passed = 0;
+                    for (int q = 0; q < count; ++q) {
+                        Lanes<4> z;
+                        std::memcpy(&z, reinterpret_cast<const float*>(&across[2]) + 4 * q, sizeof z);
+                        passed |= detail::depth_test_quad(*depth, state.depth.func, depth_writes, min_depth, max_depth,
+                                                          qx[q], qy[q], z, (keep >> (4 * q)) & 15u)
+                                  << (4 * q);
+                    }
+                    keep = passed;
+                }
+            } else {
+                colour = &result;
+            }
             if (raster::Surface* target = targets.color[0]) {  // one colour: SV_Target0
-                for (unsigned m = mask; m; m &= m - 1) {
+                for (unsigned m = keep; m; m &= m - 1) {
                     const int i = __builtin_ctz(m);
                     raster::merge_pixel(*target, qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1), state.blend.target(0),
-                                        lane(colour, i), state.blend.factor);
+                                        lane(*colour, i), state.blend.factor);
                 }
             }
             count = 0;
@@ -281,8 +313,8 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
         };
         raster::rasterize(prim, rect, [&](const raster::QuadFragment& q) {
             unsigned m = q.mask;
-            // Early depth, as in shade_tile (the lane stage cannot discard).
-            if (depth) {
+            // Early depth, before any interpolation, where the stage cannot discard (shade_tile's).
+            if (depth && !may_discard) {
                 m = detail::depth_test_quad(*depth, state.depth.func, depth_writes, min_depth, max_depth, q.x, q.y,
                                             detail::eval_plane_quad(planes, 0, q), m);
             }

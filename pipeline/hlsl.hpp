@@ -32,6 +32,8 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "pipeline/lane_math.hpp"
+
 namespace tessera::pipeline {
 /// HLSL-named helpers over GLM (see the top of pipeline/hlsl.hpp): inline, so they are also
 /// tessera::pipeline's; `using namespace tessera::pipeline::hlsl;` brings in just these. The
@@ -113,9 +115,16 @@ inline float smoothstep(float lo, float hi, float x) {
 }
 TESSERA_HLSL_VEC3(smoothstep)
 
-/// HLSL pow. std::pow, so a negative base with an integral exponent gives a real result where
-/// GPU pow (exp2(y * log2(x))) gives NaN; pow(0, y > 0) is 0 on both.
-inline float pow(float x, float y) { return std::pow(x, y); }
+/// HLSL log2, exp2 and pow (= exp2(y log2 x), as GPUs and D3D11 define it: a negative base gives
+/// NaN, pow(0, y > 0) = 0), one lane of pipeline/lane_math.hpp's, so that lanes and one lane
+/// give the same bits.
+///@{
+inline float log2(float x) { return pipeline::log2(pipeline::Lanes<4>(x))[0]; }
+inline float exp2(float x) { return pipeline::exp2(pipeline::Lanes<4>(x))[0]; }
+inline float pow(float x, float y) { return pipeline::pow(pipeline::Lanes<4>(x), pipeline::Lanes<4>(y))[0]; }
+///@}
+TESSERA_HLSL_VEC1(log2)
+TESSERA_HLSL_VEC1(exp2)
 TESSERA_HLSL_VEC2(pow)
 
 /// HLSL sqrt (std::sqrt: a negative x gives NaN).

@@ -138,17 +138,23 @@ template <int N> inline LaneMask<N> operator|(LaneMask<N> a, LaneMask<N> b) { re
 template <int N> inline LaneMask<N> operator!(LaneMask<N> a) { return {~a.v}; }
 ///@}
 
+inline namespace hlsl {
 /// Whether any lane is true (one lane: the condition itself).
 inline bool any(bool m) { return m; }
+}  // namespace hlsl
+inline namespace hlsl {
 /// Whether every lane is true.
 inline bool all(bool m) { return m; }
+}  // namespace hlsl
 /// Whether any lane is true.
 template <int N> inline bool any(LaneMask<N> m) { return m.bits() != 0; }
 /// Whether every lane is true.
 template <int N> inline bool all(LaneMask<N> m) { return m.bits() == (1u << N) - 1u; }
 
+inline namespace hlsl {
 /// a where m, else b (one lane).
 inline float select(bool m, float a, float b) { return m ? a : b; }
+}  // namespace hlsl
 /// a where m, else b, lane by lane.
 template <int N>
 inline Lanes<N> select(LaneMask<N> m, Lanes<N> a, Lanes<N> b) {
@@ -276,6 +282,58 @@ TESSERA_LANEVEC_OP(*)
 TESSERA_LANEVEC_OP(/)
 #undef TESSERA_LANEVEC_OP
 
+/// Lane vectors with glm's constant vectors (a constant's component in every lane), and glm's
+/// vectors with a lane value: component by component, as the one-lane glm expression.
+#define TESSERA_LANEVEC_GLM_OP(op)                                                                      \
+    template <int K, class F>                                                                           \
+    inline LaneVec<K, F> operator op(const LaneVec<K, F>& a, const glm::vec<K, float, glm::defaultp>& b) { \
+        LaneVec<K, F> r;                                                                                \
+        for (int i = 0; i < K; ++i) r[i] = a[i] op b[i];                                                \
+        return r;                                                                                       \
+    }                                                                                                   \
+    template <int K, class F>                                                                           \
+    inline LaneVec<K, F> operator op(const glm::vec<K, float, glm::defaultp>& a, const LaneVec<K, F>& b) { \
+        LaneVec<K, F> r;                                                                                \
+        for (int i = 0; i < K; ++i) r[i] = a[i] op b[i];                                                \
+        return r;                                                                                       \
+    }                                                                                                   \
+    template <int K, int N>                                                                             \
+    inline LaneVec<K, Lanes<N>> operator op(const glm::vec<K, float, glm::defaultp>& a, Lanes<N> s) {   \
+        LaneVec<K, Lanes<N>> r;                                                                         \
+        for (int i = 0; i < K; ++i) r[i] = a[i] op s;                                                   \
+        return r;                                                                                       \
+    }                                                                                                   \
+    template <int K, int N>                                                                             \
+    inline LaneVec<K, Lanes<N>> operator op(Lanes<N> s, const glm::vec<K, float, glm::defaultp>& a) {   \
+        LaneVec<K, Lanes<N>> r;                                                                         \
+        for (int i = 0; i < K; ++i) r[i] = s op a[i];                                                   \
+        return r;                                                                                       \
+    }
+TESSERA_LANEVEC_GLM_OP(+)
+TESSERA_LANEVEC_GLM_OP(-)
+TESSERA_LANEVEC_GLM_OP(*)
+TESSERA_LANEVEC_GLM_OP(/)
+#undef TESSERA_LANEVEC_GLM_OP
+
+/// -v, component by component.
+template <int K, class F>
+inline LaneVec<K, F> operator-(const LaneVec<K, F>& v) {
+    LaneVec<K, F> r;
+    for (int i = 0; i < K; ++i) r[i] = -v[i];
+    return r;
+}
+
+/// The first three components (HLSL's .xyz).
+///@{
+inline namespace hlsl {
+inline glm::vec3 xyz(const glm::vec4& v) { return glm::vec3(v); }  ///< HLSL v.xyz
+}  // namespace hlsl
+template <class F>
+inline LaneVec<3, F> xyz(const LaneVec<4, F>& v) {
+    return {v.x, v.y, v.z};
+}
+///@}
+
 /// a where m, else b, component by component.
 template <int K, int N>
 inline LaneVec<K, Lanes<N>> select(LaneMask<N> m, const LaneVec<K, Lanes<N>>& a, const LaneVec<K, Lanes<N>>& b) {
@@ -283,12 +341,14 @@ inline LaneVec<K, Lanes<N>> select(LaneMask<N> m, const LaneVec<K, Lanes<N>>& a,
     for (int i = 0; i < K; ++i) r[i] = select(m, a[i], b[i]);
     return r;
 }
+inline namespace hlsl {
 /// a where m, else b (one lane).
 template <glm::length_t K>
 inline glm::vec<K, float, glm::defaultp> select(bool m, const glm::vec<K, float, glm::defaultp>& a,
                                                const glm::vec<K, float, glm::defaultp>& b) {
     return m ? a : b;
 }
+}  // namespace hlsl
 
 /// Lane i of a lane vector, as glm's vector.
 template <int N>

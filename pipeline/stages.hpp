@@ -26,6 +26,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "pipeline/hlsl.hpp"
 #include "pipeline/lanes.hpp"
 #include "pipeline/tessellator.hpp"
 #include "raster/clipper.hpp"
@@ -309,6 +310,44 @@ private:
     bool front_face_;
     std::uint32_t primitive_id_;
 };
+
+
+/// The N lanes' results of a pixel stage that may discard: the values, and the lanes kept.
+template <class T, int N>
+struct LaneDiscard {
+    T value;           ///< every lane's result, kept or not (finite or not: it is not read)
+    LaneMask<N> kept;  ///< the lanes not discarded
+};
+
+namespace detail {
+template <class T, class F>
+struct discardable {
+    using type = std::optional<T>;
+};
+template <class T, int N>
+struct discardable<T, Lanes<N>> {
+    using type = LaneDiscard<T, N>;
+};
+}  // namespace detail
+
+/// The result over lane type F of a pixel stage that may discard: std::optional<T> for one lane
+/// (std::nullopt discards), LaneDiscard<T, N> for N lanes.
+template <class T, class F>
+using Discardable = typename detail::discardable<T, F>::type;
+
+/// HLSL's clip(x) followed by returning `value`: discarded where x < 0 (NaN is not < 0 and keeps
+/// the pixel), on one lane or N.
+///@{
+template <class T>
+std::optional<T> clip(float x, const T& value) {
+    if (hlsl::clip_discards(x)) return std::nullopt;
+    return value;
+}
+template <class T, int N>
+LaneDiscard<T, N> clip(Lanes<N> x, const T& value) {
+    return {value, !(x < 0.0f)};
+}
+///@}
 
 
 /// A stage output (and pixel-stage input) as the rasterizer takes it: trivially copyable floats,

@@ -116,6 +116,10 @@ public:
                     glm::vec2 ddy_uv) const noexcept;
     /// HLSL SampleCmpLevelZero: comparison filtering at LOD 0 (bias and clamps still apply).
     float SampleCmpLevelZero(const SamplerState& sampler, glm::vec2 uv, float compare_value) const noexcept;
+    /// SampleCmpLevelZero for N lanes: the lanes of `active` as the one-lane call, the others 0.
+    template <int N>
+    Lanes<N> SampleCmpLevelZero(const SamplerState& sampler, const LaneVec<2, Lanes<N>>& uv, Lanes<N> compare_value,
+                                LaneMask<N> active) const noexcept;
 
     /// HLSL CalculateLevelOfDetail with explicit derivatives: the LOD after bias and the
     /// sampler's clamps, then clamped to [0, mip_levels - 1]. 0 when nothing is bound.
@@ -468,6 +472,18 @@ inline LaneVec<4, Lanes<N>> TextureMethods<Derived>::Sample(const SamplerState& 
     }
     LaneVec<4, Lanes<N>> out;
     for (int i = 0; i < N; ++i) set_lane(out, i, SampleGrad(sampler, lane(uv, i), lane(ddx_uv, i), lane(ddy_uv, i)));
+    return out;
+}
+
+template <class Derived>
+template <int N>
+inline Lanes<N> TextureMethods<Derived>::SampleCmpLevelZero(const SamplerState& sampler, const LaneVec<2, Lanes<N>>& uv,
+                                                            Lanes<N> compare_value, LaneMask<N> active) const noexcept {
+    Lanes<N> out(0.0f);
+    for (unsigned m = active.bits(); m; m &= m - 1) {
+        const int i = __builtin_ctz(m);
+        out[i] = SampleCmpLevelZero(sampler, lane(uv, i), compare_value[i]);
+    }
     return out;
 }
 

@@ -41,6 +41,8 @@ struct PrimitiveSetup {
     ///@}
     float inv_length2 = 0.0f;           ///< lines: 1 / |end - start|^2 in fixed-point units
     std::uint32_t attributes = 0;       ///< offset of this primitive's interpolation planes
+    /// The three w are equal: the attribute planes are not divided by w (SetupBuffer).
+    bool affine = false;
     std::uint32_t primitive_id = 0;     ///< SV_PrimitiveID
 };
 

@@ -36,20 +36,28 @@ void SetupBuffer::append(const SetupBuffer& other) {
 void SetupBuffer::push(PrimitiveSetup s, const ScreenVertex* v, const float* const* attributes, int count,
                            std::uint32_t primitive_id) {
     s.primitive_id = primitive_id;
-    s.attributes = std::uint32_t(planes_.size());
-    const auto plane = [&](float f0, float f1, float f2) {
-        planes_.push_back(f0);
-        planes_.push_back(count > 1 ? f1 - f0 : 0.0f);
-        planes_.push_back(count > 2 ? f2 - f0 : 0.0f);
-    };
+    const std::size_t offset = planes_.size();
+    s.attributes = std::uint32_t(offset);
     const ScreenVertex& v1 = v[count > 1 ? 1 : 0];
     const ScreenVertex& v2 = v[count > 2 ? 2 : 0];
+    // Equal w at every vertex: interpolation in screen space is already perspective-correct, so
+    // the attributes' planes are their own and the back end skips the divide.
+    s.affine = v[0].inv_w == v1.inv_w && v[0].inv_w == v2.inv_w;
+    planes_.resize(offset + std::size_t(3 * (2 + attribute_count_)));
+    float* out = planes_.data() + offset;
+    const auto plane = [&](float f0, float f1, float f2) {
+        out[0] = f0;
+        out[1] = count > 1 ? f1 - f0 : 0.0f;
+        out[2] = count > 2 ? f2 - f0 : 0.0f;
+        out += 3;
+    };
     plane(v[0].z, v1.z, v2.z);
     plane(v[0].inv_w, v1.inv_w, v2.inv_w);
     const float* a1 = attributes[count > 1 ? 1 : 0];
     const float* a2 = attributes[count > 2 ? 2 : 0];
     for (int k = 0; k < attribute_count_; ++k) {
-        plane(attributes[0][k] * v[0].inv_w, a1[k] * v1.inv_w, a2[k] * v2.inv_w);
+        if (s.affine) plane(attributes[0][k], a1[k], a2[k]);
+        else plane(attributes[0][k] * v[0].inv_w, a1[k] * v1.inv_w, a2[k] * v2.inv_w);
     }
     primitives_.push_back(s);
 }

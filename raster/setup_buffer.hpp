@@ -22,8 +22,9 @@ struct SetupStats {
 };
 
 /// Each primitive owns (2 + attributes) planes of 3 floats: value at vertex 0 and its changes
-/// towards vertices 1 and 2, for z, 1/w and every attribute divided by w. A value at a sample is
-/// plane[0] + l1 * plane[1] + l2 * plane[2].
+/// towards vertices 1 and 2, for z, 1/w and every attribute divided by w (not divided where the
+/// primitive is affine, its w all equal). A value at a sample is plane[0] + l1 * plane[1] +
+/// l2 * plane[2].
 class SetupBuffer {
 public:
     /// Starts a draw: attribute_count floats per vertex after the position.

@@ -16,11 +16,13 @@ namespace tessera::shaders {
 struct DepthBlurShader {
     static constexpr const char* name = "DepthBlurShader";  ///< for error messages (pipeline::shader_name)
 
-    /// The vertex stage's output and the pixel stage's input.
-    struct PixelIn {
-        glm::vec4 position;        ///< SV_Position
-        glm::vec4 depth_position;  ///< the clip position again: SV_Position arrives in pixels
+    /// The vertex stage's output and the pixel stage's input, over the lane type F.
+    template <class F>
+    struct PixelInT {
+        pipeline::Vec4<F> position;        ///< SV_Position
+        pipeline::Vec4<F> depth_position;  ///< the clip position again: SV_Position arrives in pixels
     };
+    using PixelIn = PixelInT<float>;  ///< one lane
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
 
@@ -35,11 +37,11 @@ struct DepthBlurShader {
     }
 
     /// The pixel shader: depth_position.z / depth_position.w as grey, alpha 1.
-    glm::vec4 pixel(const PixelIn& in) const {
-        // "Finds the depth value as the depth position's z component divided by the w component."
-        const float depth = in.depth_position.z / in.depth_position.w;
-        // "Returns the depth value as a colour."
-        return glm::vec4(depth, depth, depth, 1.0f);
+    template <class F>
+    pipeline::Vec4<F> pixel(const PixelInT<F>& in) const {
+        // "Finds the depth value as the depth position's z component divided by the w component.
+        // Returns the depth value as a colour."
+        return depth_as_grey(in.depth_position);
     }
 
     /// Throws std::invalid_argument for a non-finite matrix.

@@ -20,11 +20,13 @@ namespace tessera::shaders {
 struct DepthShader : TerrainTessellation {
     static constexpr const char* name = "DepthShader";  ///< for error messages (pipeline::shader_name)
 
-    /// The domain stage's output and the pixel stage's input.
-    struct PixelIn {
-        glm::vec4 position;        ///< SV_Position
-        glm::vec4 depth_position;  ///< the clip-space position again, interpolated for z / w
+    /// The domain stage's output and the pixel stage's input, over the lane type F.
+    template <class F>
+    struct PixelInT {
+        pipeline::Vec4<F> position;        ///< SV_Position
+        pipeline::Vec4<F> depth_position;  ///< the clip-space position again, interpolated for z / w
     };
+    using PixelIn = PixelInT<float>;  ///< one lane
 
     // Vertex shader: "Alters nothing" (TerrainTessellation::vertex).
     // Hull shader: "Same as TessellationQuadShader" (TerrainTessellation::hull, patch_constants).
@@ -37,13 +39,12 @@ struct DepthShader : TerrainTessellation {
     }
 
     /// The pixel shader: depth_position.z / depth_position.w as grey, alpha 1.
-    glm::vec4 pixel(const PixelIn& in) const {
+    template <class F>
+    pipeline::Vec4<F> pixel(const PixelInT<F>& in) const {
         // "Finds the depth value by dividing the z component of the pixel's position by the w
-        // coordinate of the pixel's position."
-        const float depth = in.depth_position.z / in.depth_position.w;
-        // "Set's the colour of the pixel to the depth position in the x, y and z components and
-        // one in the w component."
-        return glm::vec4(depth, depth, depth, 1.0f);
+        // coordinate of the pixel's position. Set's the colour of the pixel to the depth position
+        // in the x, y and z components and one in the w component."
+        return depth_as_grey(in.depth_position);
     }
 
     /// Throws std::invalid_argument naming the bad value (TerrainTessellation::validate).

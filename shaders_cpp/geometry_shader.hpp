@@ -62,12 +62,14 @@ struct GeometryShader {
     static constexpr const char* name = "GeometryShader";  ///< for error messages (pipeline::shader_name)
     static constexpr int max_vertex_count = 4;  ///< [maxvertexcount(4)]: one 4-vertex strip per point
 
-    /// The geometry stage's output and the pixel stage's input.
-    struct PixelIn {
-        glm::vec4 position;        ///< SV_Position
-        glm::vec2 tex;             ///< TEXCOORD0, (0, 0) .. (1, 1) across the billboard
-        glm::vec4 depth_position;  ///< for GeometryDepthShader's z / w
+    /// The geometry stage's output and the pixel stage's input, over the lane type F.
+    template <class F>
+    struct PixelInT {
+        pipeline::Vec4<F> position;        ///< SV_Position
+        pipeline::Vec2<F> tex;             ///< TEXCOORD0, (0, 0) .. (1, 1) across the billboard
+        pipeline::Vec4<F> depth_position;  ///< for GeometryDepthShader's z / w
     };
+    using PixelIn = PixelInT<float>;  ///< one lane
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
     CameraBuffer camera;    ///< "Camera position"
@@ -94,14 +96,20 @@ struct GeometryShader {
         out.RestartStrip();
     }
 
-    /// The pixel shader: the snowflake's colour, discarded (std::nullopt) where its alpha is below
-    /// 0.5, as HLSL's clip.
-    std::optional<glm::vec4> pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
-        // "Samples the texture and sets the output colour to the colour from the texture."
-        const glm::vec4 colour = texture.Sample(sampler, in.tex, quad.ddx(&PixelIn::tex), quad.ddy(&PixelIn::tex));
+    /// The pixel shader: the snowflake's colour, discarded where its alpha is below 0.5, as
+    /// HLSL's clip (std::nullopt on one lane).
+    template <class F>
+    pipeline::Discardable<pipeline::Vec4<F>, F> pixel(const PixelInT<F>& in,
+                                                      const pipeline::PixelContext<PixelInT<F>>& quad) const {
+        const pipeline::Vec4<F> colour = snowflake(in, quad);
         // "Clips the texture colour if the alpha value is below 0.5."
-        if (pipeline::clip_discards(colour.w - 0.5f)) return std::nullopt;
-        return colour;
+        return pipeline::clip(colour.w - 0.5f, colour);
+    }
+
+    /// "Samples the texture and sets the output colour to the colour from the texture."
+    template <class F>
+    pipeline::Vec4<F> snowflake(const PixelInT<F>& in, const pipeline::PixelContext<PixelInT<F>>& quad) const {
+        return texture.Sample(sampler, in.tex, quad.ddx(&PixelInT<F>::tex), quad.ddy(&PixelInT<F>::tex));
     }
 
     /// Throws std::invalid_argument naming the bad value: non-finite matrices or camera, an
@@ -119,10 +127,10 @@ struct GeometryDepthShader : GeometryShader {
     static constexpr const char* name = "GeometryDepthShader";  ///< for error messages (pipeline::shader_name)
 
     /// The pixel shader: GeometryShader's alpha clip, then depth_position.z / w as grey.
-    std::optional<glm::vec4> pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
-        if (!GeometryShader::pixel(in, quad)) return std::nullopt;
-        const float depth = in.depth_position.z / in.depth_position.w;
-        return glm::vec4(depth, depth, depth, 1.0f);
+    template <class F>
+    pipeline::Discardable<pipeline::Vec4<F>, F> pixel(const PixelInT<F>& in,
+                                                      const pipeline::PixelContext<PixelInT<F>>& quad) const {
+        return pipeline::clip(snowflake(in, quad).w - 0.5f, depth_as_grey(in.depth_position));
     }
 };
 

@@ -57,13 +57,15 @@ struct LightShader {
     };
 
     /// The vertex stage's output and the pixel stage's input (the seed's PixelInputType).
-    struct PixelIn {
-        glm::vec4 position;        ///< SV_Position
-        glm::vec2 tex;             ///< TEXCOORD0
-        glm::vec3 normal;          ///< world space
-        glm::vec3 world_position;  ///< for the point light's direction and distance
-        glm::vec3 view_direction;  ///< camera - world position, not normalised
+    template <class F>
+    struct PixelInT {
+        pipeline::Vec4<F> position;        ///< SV_Position
+        pipeline::Vec2<F> tex;             ///< TEXCOORD0
+        pipeline::Vec3<F> normal;          ///< world space
+        pipeline::Vec3<F> world_position;  ///< for the point light's direction and distance
+        pipeline::Vec3<F> view_direction;  ///< camera - world position, not normalised
     };
+    using PixelIn = PixelInT<float>;  ///< one lane
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
     CameraBuffer camera;    ///< "Camera position"
@@ -91,65 +93,76 @@ struct LightShader {
         return out;
     }
 
-    /// What one light adds at a point: diffuse (before the texture) and specular.
+    /// What one light adds at a point: diffuse (before the texture) and specular, over the lane
+    /// type F.
+    template <class F>
     struct Contribution {
-        glm::vec3 diffuse{0.0f};   ///< diffuse colour * intensity * attenuation, times the texture later
-        glm::vec3 specular{0.0f};  ///< specular colour * pow(N . H, power) * attenuation, added after it
+        pipeline::Vec3<F> diffuse{0.0f};   ///< diffuse colour * intensity * attenuation, times the texture later
+        pipeline::Vec3<F> specular{0.0f};  ///< specular colour * pow(N . H, power) * attenuation, added after it
     };
 
     /// The loop body of the pixel shader for light i at world position p with unit normal n
-    /// and unit view vector v.
-    Contribution light_contribution(int i, const glm::vec3& p, const glm::vec3& n, const glm::vec3& v) const {
+    /// and unit view vector v. A lane the light does not reach gets nothing.
+    template <class F>
+    Contribution<F> light_contribution(int i, const pipeline::Vec3<F>& p, const pipeline::Vec3<F>& n,
+                                       const pipeline::Vec3<F>& v) const {
         using namespace pipeline::hlsl;
+        using Vec3 = pipeline::Vec3<F>;
         const std::size_t l = std::size_t(i);
         // "Finds if the light is point or directional and finds the direction as either the
         // pixel position in world space minus the light's position or the light's direction."
         const bool point = lights.light_direction[l] == glm::vec3(0.0f);
-        const glm::vec3 direction = point ? p - lights.light_position[l] : lights.light_direction[l];
+        const Vec3 direction = point ? Vec3(p - lights.light_position[l]) : Vec3(lights.light_direction[l]);
         // "Takes the distance of the light direction."
-        const float distance = length(direction);
+        const F distance = length(direction);
         // "Takes that direction and checks in against the range the light will cover."
-        if (point && !(distance <= lights.range[l])) return {};
-        if (!(distance > 0.0f)) return {};
-        const glm::vec3 to_light = -direction / distance;
+        pipeline::Mask<F> reached = distance > 0.0f;
+        if (point) reached = reached & (distance <= lights.range[l]);
+        if (!any(reached)) return {};
+        const Vec3 to_light = -direction / distance;
         // "Sets the colour to the light colour multiplied by the light intensity."
-        const float intensity = saturate(dot(n, to_light));
-        if (!(intensity > 0.0f)) return {};
+        const F intensity = saturate(dot(n, to_light));
+        reached = reached & (intensity > 0.0f);
+        if (!any(reached)) return {};
         // "Finds the attenuation value and multiplies the light value by it."
-        const float attenuation = point ? point_light_attenuation(lights.attenuation[l], distance) : 1.0f;
-        Contribution c;
-        c.diffuse = lights.diffuse_colour[l] * (intensity * attenuation);
+        const F attenuation = point ? point_light_attenuation(lights.attenuation[l], distance) : F(1.0f);
+        Contribution<F> c;
+        c.diffuse = select(reached, Vec3(lights.diffuse_colour[l] * (intensity * attenuation)), Vec3(0.0f));
         // Blinn-Phong specular, of the specular colour, attenuated like the diffuse term.
-        const glm::vec3 half_way = to_light + v;
-        const float h2 = dot(half_way, half_way);
-        if (h2 > 0.0f) {
-            const float n_dot_h = saturate(dot(n, half_way * rsqrt(h2)));
-            c.specular = lights.specular_colour * (pow(n_dot_h, lights.specular_power) * attenuation);
+        const Vec3 half_way = to_light + v;
+        const F h2 = dot(half_way, half_way);
+        const pipeline::Mask<F> highlight = reached & (h2 > 0.0f);
+        if (any(highlight)) {
+            const F n_dot_h = saturate(dot(n, half_way * rsqrt(h2)));
+            c.specular = select(highlight, Vec3(lights.specular_colour * (pow(n_dot_h, lights.specular_power) * attenuation)),
+                                Vec3(0.0f));
         }
         return c;
     }
 
     /// The pixel shader: ambient plus both lights' diffuse, times the texture (sampled with the
     /// quad's derivatives of tex), plus the specular; alpha is the texture's.
-    glm::vec4 pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
+    template <class F>
+    pipeline::Vec4<F> pixel(const PixelInT<F>& in, const pipeline::PixelContext<PixelInT<F>>& quad) const {
         using namespace pipeline::hlsl;
+        using Vec3 = pipeline::Vec3<F>;
         // "Samples the texture to find the texture colour."
-        const glm::vec4 texture_colour =
-            texture.Sample(sampler, in.tex, quad.ddx(&PixelIn::tex), quad.ddy(&PixelIn::tex));
-        const glm::vec3 n = unit_or_zero(in.normal);
-        const glm::vec3 v = unit_or_zero(in.view_direction);
+        const pipeline::Vec4<F> texture_colour =
+            texture.Sample(sampler, in.tex, quad.ddx(&PixelInT<F>::tex), quad.ddy(&PixelInT<F>::tex));
+        const Vec3 n = unit_or_zero(in.normal);
+        const Vec3 v = unit_or_zero(in.view_direction);
         // "Initialises to the ambient colour" (of both lights).
-        glm::vec3 colour = lights.ambient_colour[0] + lights.ambient_colour[1];
-        glm::vec3 specular(0.0f);
+        Vec3 colour(lights.ambient_colour[0] + lights.ambient_colour[1]);
+        Vec3 specular(0.0f);
         // "Loops for two lights ... Adds the colour values from both lights to the output value."
         for (int i = 0; i < light_count; ++i) {
-            const Contribution c = light_contribution(i, in.world_position, n, v);
+            const Contribution<F> c = light_contribution<F>(i, in.world_position, n, v);
             colour += c.diffuse;
             specular += c.specular;
         }
         // "Multiplies the output colour by the texture colour", then adds the specular.
-        const glm::vec3 lit = saturate(saturate(colour) * glm::vec3(texture_colour) + specular);
-        return glm::vec4(lit, texture_colour.w);
+        const Vec3 lit = saturate(saturate(colour) * xyz(texture_colour) + specular);
+        return pipeline::Vec4<F>(lit.x, lit.y, lit.z, texture_colour.w);
     }
 
     /// Throws std::invalid_argument naming the bad value: non-finite matrices, camera or light

@@ -62,10 +62,20 @@ inline glm::vec4 to_clip(const MatrixBuffer& m, const glm::vec3& p) {
     return m.projection * (m.view * (m.world * glm::vec4(p, 1.0f)));
 }
 
-/// v normalised; the zero vector stays zero (instead of NaN).
-inline glm::vec3 unit_or_zero(const glm::vec3& v) {
-    const float v2 = pipeline::dot(v, v);
-    return v2 > 0.0f ? v * pipeline::rsqrt(v2) : glm::vec3(0.0f);
+/// A clip position's z / w as grey, alpha 1, on one lane or N: the colour of the depth shaders
+/// (DepthShader, DepthBlurShader, GeometryDepthShader).
+template <class V>
+V depth_as_grey(const V& clip) {
+    using F = std::decay_t<decltype(clip.z)>;  // float or Lanes<N>
+    const F depth = clip.z / clip.w;
+    return V(depth, depth, depth, F(1.0f));
+}
+
+/// v normalised; the zero vector stays zero (instead of NaN). On one lane or N.
+template <class V>
+V unit_or_zero(const V& v) {
+    const auto v2 = pipeline::dot(v, v);
+    return pipeline::select(v2 > 0.0f, V(v * pipeline::rsqrt(v2)), V(0.0f));
 }
 
 /// "Multiplies the normal by the world matrix" and normalises it (world matrices here rotate,
@@ -76,7 +86,10 @@ inline glm::vec3 world_normal(const MatrixBuffer& m, const glm::vec3& normal) {
 
 /// A point light's attenuation 1 / (a.x + a.y d + a.z d^2) at distance d (the seed's
 /// "constant, linear and quadratic" terms).
-inline float point_light_attenuation(const glm::vec3& a, float d) { return 1.0f / (a.x + a.y * d + a.z * d * d); }
+template <class F>
+F point_light_attenuation(const glm::vec3& a, F d) {
+    return 1.0f / (a.x + a.y * d + a.z * d * d);
+}
 
 // Samplers of docs/scene.md.
 

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <string_view>
+#include <type_traits>
 
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
@@ -55,24 +56,50 @@ struct ShadowMap {
     pipeline::SamplerState sampler = shadow_point_sampler();  ///< or shadow_pcf_sampler()
     float bias = 0.005f;          ///< "Sets up the bias of the shadow map": taken from the compared depth
 
+    /// A light-clip position in the map: texture coordinates, the biased depth, and whether
+    /// it is inside the map.
+    template <class F>
+    struct Projected {
+        pipeline::Vec2<F> st;     ///< texture coordinates, v down
+        F light_depth;            ///< ndc.z - bias
+        pipeline::Mask<F> inside; ///< st and ndc.z in [0, 1] (false for NaN)
+    };
+    /// "Find the projected coordinates of the shadow map": NDC to texture space, v down. "If
+    /// the geometry is outside the shadow's range, it assumes it is in light": outside (also
+    /// NaN) is `inside` false. "Finds the depth of the light. Take the bias away from the depth
+    /// of the light."
+    template <class V, class F = std::decay_t<decltype(V::w)>>
+    Projected<F> project(const V& light_clip) const {
+        const pipeline::Vec3<F> ndc = pipeline::xyz(light_clip) / light_clip.w;
+        const pipeline::Vec2<F> st(ndc.x * 0.5f + 0.5f, -ndc.y * 0.5f + 0.5f);
+        const pipeline::Mask<F> inside = (st.x >= 0.0f) & (st.x <= 1.0f) & (st.y >= 0.0f) & (st.y <= 1.0f) &
+                                         (ndc.z >= 0.0f) & (ndc.z <= 1.0f);
+        return Projected<F>{st, ndc.z - bias, inside};
+    }
+
     /// How much of light 0 reaches a point, from its light-clip position: 1 lit, 0 in shadow,
     /// between with PCF. Outside the map (texture coordinates outside [0, 1] or depth outside
     /// [0, 1]) counts as lit, and so does everything when no map is bound.
-    float lit(const glm::vec4& light_clip) const {
+    float lit(const glm::vec4& light_clip, bool = true) const {
         if (!depth.bound()) return 1.0f;
-        // "Find the projected coordinates of the shadow map": NDC to texture space, v down.
-        const glm::vec3 ndc = glm::vec3(light_clip) / light_clip.w;
-        const glm::vec2 st(ndc.x * 0.5f + 0.5f, -ndc.y * 0.5f + 0.5f);
-        // "If the geometry is outside the shadow's range, it assumes it is in light". Written
-        // so that NaN also lands here.
-        if (!(st.x >= 0.0f && st.x <= 1.0f && st.y >= 0.0f && st.y <= 1.0f && ndc.z >= 0.0f && ndc.z <= 1.0f)) {
-            return 1.0f;
-        }
-        // "Finds the depth of the light. Take the bias away from the depth of the light."
-        const float light_depth = ndc.z - bias;
+        const Projected<float> p = project(light_clip);
+        if (!p.inside) return 1.0f;
         // "If the depth value of the light is within the depth value sampled from the texture".
-        return depth.SampleCmpLevelZero(sampler, st, light_depth);
+        return depth.SampleCmpLevelZero(sampler, p.st, p.light_depth);
     }
+    /// lit() for N lanes, sampling the map only for the lanes of `active` (the others' values are
+    /// what lit() gives where the map is not sampled: 1 outside the map, else 0).
+    template <int N>
+    pipeline::Lanes<N> lit(const pipeline::LaneVec<4, pipeline::Lanes<N>>& light_clip,
+                           pipeline::LaneMask<N> active = pipeline::Lanes<N>(0.0f) == pipeline::Lanes<N>(0.0f)) const {
+        using F = pipeline::Lanes<N>;
+        if (!depth.bound()) return F(1.0f);
+        const Projected<F> p = project(light_clip);
+        const pipeline::LaneMask<N> sampled = p.inside & active;
+        if (!any(sampled)) return F(1.0f);
+        return select(p.inside, depth.SampleCmpLevelZero(sampler, p.st, p.light_depth, sampled), F(1.0f));
+    }
+
 
     /// Throws std::invalid_argument naming the shader and the bad value: a sampler that is
     /// not a valid comparison sampler, a non-finite bias, a bound map that is not one-channel

@@ -42,14 +42,16 @@ struct ShadowShader {
         glm::vec3 light_direction{0.0f, -1.0f, 0.0f};  ///< the way the light travels
     };
 
-    /// The vertex stage's output and the pixel stage's input.
-    struct PixelIn {
-        glm::vec4 position;             ///< SV_Position
-        glm::vec2 tex;                  ///< TEXCOORD0
-        glm::vec3 normal;               ///< world space
-        glm::vec4 light_view_position;  ///< light 0's clip space
-        glm::vec3 light_pos;            ///< light position - world position
+    /// The vertex stage's output and the pixel stage's input, over the lane type F.
+    template <class F>
+    struct PixelInT {
+        pipeline::Vec4<F> position;             ///< SV_Position
+        pipeline::Vec2<F> tex;                  ///< TEXCOORD0
+        pipeline::Vec3<F> normal;               ///< world space
+        pipeline::Vec4<F> light_view_position;  ///< light 0's clip space
+        pipeline::Vec3<F> light_pos;            ///< light position - world position
     };
+    using PixelIn = PixelInT<float>;  ///< one lane
 
     MatrixBuffer matrices;             ///< "World, view and projection matrices"
     LightMatrixBuffer light_matrices;  ///< "Light view and projection matrices"
@@ -82,31 +84,35 @@ struct ShadowShader {
 
     /// The pixel shader: ambient, plus light 0's diffuse as far as the shadow map lets it through,
     /// saturated, times the texture; alpha is the texture's.
-    glm::vec4 pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
+    template <class F>
+    pipeline::Vec4<F> pixel(const PixelInT<F>& in, const pipeline::PixelContext<PixelInT<F>>& quad) const {
         using namespace pipeline::hlsl;
+        using Vec3 = pipeline::Vec3<F>;
         // "Sets up the bias of the shadow map" (shadow.bias). "Sets the colour to the ambient
         // colour of the light."
-        glm::vec3 colour = light.ambient_colour;
+        Vec3 colour(light.ambient_colour);
         // "Find the projected coordinates ... Samples the depth value ... Take the bias away
         // ... If the depth value of the light is within the depth value sampled from the
         // texture (and so the geometry is in light)", and "if the geometry is outside the
         // shadow's range, it assumes it is in light": ShadowMap::lit.
-        const float lit = shadow.lit(in.light_view_position);
-        if (lit > 0.0f) {
+        const F lit = shadow.lit(in.light_view_position);
+        const pipeline::Mask<F> in_light = lit > 0.0f;
+        if (any(in_light)) {
             // "Find the light intensity."
-            const glm::vec3 to_light =
-                light.light_direction == glm::vec3(0.0f) ? unit_or_zero(in.light_pos) : -light.light_direction;
-            const float intensity = saturate(dot(unit_or_zero(in.normal), to_light));
+            const Vec3 to_light =
+                light.light_direction == glm::vec3(0.0f) ? unit_or_zero(in.light_pos) : Vec3(-light.light_direction);
+            const F intensity = saturate(dot(unit_or_zero(in.normal), to_light));
             // "Check if it is greater than zero. Add the light's colour multiplied by the light
             // intensity to the output colour."
-            if (intensity > 0.0f) colour += light.diffuse_colour * (intensity * lit);
+            const Vec3 added = select(intensity > 0.0f, Vec3(colour + light.diffuse_colour * (intensity * lit)), colour);
             // "Saturates the output colour."
-            colour = saturate(colour);
+            colour = select(in_light, saturate(added), colour);
         }
         // "Samples the texture colour from the texture and multiplies it by the output colour."
-        const glm::vec4 texture_colour =
-            texture.Sample(sampler, in.tex, quad.ddx(&PixelIn::tex), quad.ddy(&PixelIn::tex));
-        return glm::vec4(colour * glm::vec3(texture_colour), texture_colour.w);
+        const pipeline::Vec4<F> texture_colour =
+            texture.Sample(sampler, in.tex, quad.ddx(&PixelInT<F>::tex), quad.ddy(&PixelInT<F>::tex));
+        const Vec3 shaded = colour * xyz(texture_colour);
+        return pipeline::Vec4<F>(shaded.x, shaded.y, shaded.z, texture_colour.w);
     }
 
     /// Throws std::invalid_argument naming the bad value: non-finite matrices or light values,

@@ -125,16 +125,19 @@ struct TessellationQuadShader : TerrainTessellation {
         glm::vec3 position3D;           ///< world space
         glm::vec4 light_view_position;  ///< light 0's clip space, for the shadow map
     };
-    /// The geometry stage's output and the pixel stage's input: DomainOut with the face frame.
-    struct PixelIn {
-        glm::vec4 position;             ///< SV_Position
-        glm::vec2 tex;                  ///< TEXCOORD0
-        glm::vec3 normal;               ///< the normal map's y direction (TangentFrame)
-        glm::vec3 tangent;              ///< the normal map's x direction
-        glm::vec3 binormal;             ///< the normal map's z direction
-        glm::vec3 position3D;           ///< world space, for the point light
-        glm::vec4 light_view_position;  ///< light 0's clip space, for the shadow map
+    /// The geometry stage's output and the pixel stage's input: DomainOut with the face frame,
+    /// over the lane type F.
+    template <class F>
+    struct PixelInT {
+        pipeline::Vec4<F> position;             ///< SV_Position
+        pipeline::Vec2<F> tex;                  ///< TEXCOORD0
+        pipeline::Vec3<F> normal;               ///< the normal map's y direction (TangentFrame)
+        pipeline::Vec3<F> tangent;              ///< the normal map's x direction
+        pipeline::Vec3<F> binormal;             ///< the normal map's z direction
+        pipeline::Vec3<F> position3D;           ///< world space, for the point light
+        pipeline::Vec4<F> light_view_position;  ///< light 0's clip space, for the shadow map
     };
+    using PixelIn = PixelInT<float>;  ///< one lane
 
     // Constants (matrices, tessellation, heightmap: in TerrainTessellation).
     LightBuffer light;                 ///< the pixel shader's light buffer
@@ -173,50 +176,57 @@ struct TessellationQuadShader : TerrainTessellation {
 
     /// The pixel shader: the normal-mapped normal lit by the light (shadowed by light 0's map),
     /// times the repeated colour texture; alpha is the texture's.
-    glm::vec4 pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
+    template <class F>
+    pipeline::Vec4<F> pixel(const PixelInT<F>& in, const pipeline::PixelContext<PixelInT<F>>& quad) const {
         using namespace pipeline::hlsl;
-        const glm::vec2 ddx_tex = quad.ddx(&PixelIn::tex);
-        const glm::vec2 ddy_tex = quad.ddy(&PixelIn::tex);
+        using Vec2 = pipeline::Vec2<F>;
+        using Vec3 = pipeline::Vec3<F>;
+        using Vec4 = pipeline::Vec4<F>;
+        const Vec2 ddx_tex = quad.ddx(&PixelInT<F>::tex);
+        const Vec2 ddy_tex = quad.ddy(&PixelInT<F>::tex);
         // "Samples the texture to find the colour of this pixel" (repeated across the plane:
         // the derivatives of tex * repeat are repeat times those of tex).
-        const glm::vec4 texture_colour = texture.Sample(texture_sampler, in.tex * texture_repeat,
-                                                        ddx_tex * texture_repeat, ddy_tex * texture_repeat);
+        const Vec4 texture_colour = texture.Sample(texture_sampler, in.tex * texture_repeat, ddx_tex * texture_repeat,
+                                                   ddy_tex * texture_repeat);
         // "Samples the normal map to find the value the correct normal at that pixel."
-        const glm::vec4 bump_map = normal_map.Sample(normal_sampler, in.tex, ddx_tex, ddy_tex);
+        const Vec4 bump_map = normal_map.Sample(normal_sampler, in.tex, ddx_tex, ddy_tex);
         // "Multiplies the normal by two and minuses one ... between -1 and 1."
-        const glm::vec3 bump = glm::vec3(bump_map) * 2.0f - 1.0f;
+        const Vec3 bump = xyz(bump_map) * 2.0f - 1.0f;
         // "Finds the correct normal by multiplying the normal map's x value by the tangent, the
         // y value by the normal and the z value by the binormal."
-        glm::vec3 normal = bump.x * in.tangent + bump.y * in.normal + bump.z * in.binormal;
-        const float n2 = dot(normal, normal);
-        normal = n2 > 0.0f ? normal * rsqrt(n2) : in.normal;
+        Vec3 normal = bump.x * in.tangent + bump.y * in.normal + bump.z * in.binormal;
+        const F n2 = dot(normal, normal);
+        normal = select(n2 > 0.0f, Vec3(normal * rsqrt(n2)), in.normal);
         // "Sets the colour to the ambient light value."
-        glm::vec3 colour = light.ambient_colour;
+        Vec3 colour(light.ambient_colour);
         // "Checks if the light direction is set to (0,0,0) (meaning that it is a point light).
         // If it is, sets the light direction as the negative of the pixel position minus the
         // light position. If it is not, takes the negative of the light's direction."
         const bool point = light.light_direction == glm::vec3(0.0f);
-        const glm::vec3 light_dir = point ? -(in.position3D - light.light_position) : -light.light_direction;
+        const Vec3 light_dir = point ? Vec3(-(in.position3D - light.light_position)) : Vec3(-light.light_direction);
         // "Normalises the light direction vector." (A point light exactly at the pixel lights
         // nothing rather than giving NaN.)
-        const glm::vec3 to_light = unit_or_zero(light_dir);
+        const Vec3 to_light = unit_or_zero(light_dir);
         // A point light reaches `range` and fades with distance, as in the LightShader.
-        float attenuation = 1.0f;
+        F attenuation(1.0f);
         if (point) {
-            const float d = length(light_dir);
-            attenuation = d <= light.range ? point_light_attenuation(light.attenuation, d) : 0.0f;
+            const F d = length(light_dir);
+            attenuation = select(d <= light.range, point_light_attenuation(light.attenuation, d), F(0.0f));
         }
         // "Finds the intensity of the light": saturate(dot(normal, light direction)), or zero.
-        const float intensity = max(saturate(dot(normal, to_light)), 0.0f);
+        const F intensity = max(saturate(dot(normal, to_light)), F(0.0f));
         // "If light intensity is greater than zero, the diffuse colour multiplied by the light
         // intensity and adds it to the colour of the pixel, then clamps this between 0 and 1":
         // only as far as light 0's shadow map says the pixel is lit (docs/scene.md).
-        if (intensity > 0.0f) {
-            const float lit = shadow.lit(in.light_view_position);
-            colour = saturate(colour + light.diffuse_colour * (intensity * lit * attenuation));
+        const pipeline::Mask<F> lit_by_light = intensity > 0.0f;
+        if (any(lit_by_light)) {
+            const F lit = shadow.lit(in.light_view_position, lit_by_light);
+            colour = select(lit_by_light, saturate(Vec3(colour + light.diffuse_colour * (intensity * lit * attenuation))),
+                            colour);
         }
         // "Multiplies to colour by the texture colour."
-        return glm::vec4(colour * glm::vec3(texture_colour), texture_colour.w);
+        const Vec3 shaded = colour * xyz(texture_colour);
+        return Vec4(shaded.x, shaded.y, shaded.z, texture_colour.w);
     }
 
     /// Throws std::invalid_argument naming the bad value (see TerrainTessellation::validate,

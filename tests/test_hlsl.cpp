@@ -79,7 +79,10 @@ TEST_CASE("step, smoothstep, min, max, clamp, abs, pow, sqrt, rsqrt", "[hlsl]") 
     CHECK(hl::abs(glm::vec4(-1.0f, 2.0f, -0.0f, -4.0f)) == glm::vec4(1.0f, 2.0f, 0.0f, 4.0f));
     CHECK(hl::pow(2.0f, 10.0f) == 1024.0f);
     CHECK(hl::pow(0.0f, 32.0f) == 0.0f);
-    CHECK(hl::pow(glm::vec2(3.0f, 0.5f), glm::vec2(2.0f, 2.0f)) == glm::vec2(9.0f, 0.25f));
+    // exp2(y log2 x), as GPUs: 3^2 within an ulp of 9, powers of two exact.
+    const glm::vec2 p = hl::pow(glm::vec2(3.0f, 0.5f), glm::vec2(2.0f, 2.0f));
+    CHECK(p.x == Approx(9.0f).epsilon(2e-7));
+    CHECK(p.y == 0.25f);
     CHECK(hl::sqrt(16.0f) == 4.0f);
     CHECK(hl::rsqrt(4.0f) == 0.5f);
     CHECK(hl::rsqrt(glm::vec2(16.0f, 0.25f)) == glm::vec2(0.25f, 2.0f));

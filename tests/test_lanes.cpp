@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "pipeline/lanes.hpp"
@@ -18,7 +19,13 @@
 #include "scene/meshes.hpp"
 #include "scene/surface_image.hpp"
 #include "shader_harness.hpp"
+#include "shaders_cpp/depth_blur_shader.hpp"
+#include "shaders_cpp/depth_shader.hpp"
+#include "shaders_cpp/geometry_shader.hpp"
 #include "shaders_cpp/horizontal_blur_shader.hpp"
+#include "shaders_cpp/light_shader.hpp"
+#include "shaders_cpp/shadow_shader.hpp"
+#include "shaders_cpp/tessellation_quad_shader.hpp"
 #include "shaders_cpp/texture_shader.hpp"
 #include "shaders_cpp/vertical_blur_shader.hpp"
 
@@ -127,18 +134,21 @@ TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sam
 namespace {
 
 /// The one-lane pixel stage of each lane of `wide` (quads of four lanes, as the back end makes
-/// them) against the wide stage: the same bits.
+/// them) against the wide stage: the same bits, and for a stage that may discard the same lanes
+/// discarded. Returns the lanes kept (of a stage that may discard; else 0).
 template <int N, class Shader>
-void check_lanes_match(const Shader& shader, const typename Shader::template PixelInT<Lanes<N>>& wide) {
+int check_lanes_match(const Shader& shader, const typename Shader::template PixelInT<Lanes<N>>& wide) {
     using P = typename Shader::PixelIn;
     using W = typename Shader::template PixelInT<Lanes<N>>;
     constexpr int stride = int(sizeof(P) / sizeof(float));
     Lanes<N> columns[stride];
     std::memcpy(columns, &wide, sizeof wide);
-    const LaneVec<4, Lanes<N>> out = [&] {
+    const auto out = [&] {
         if constexpr (pipeline::HasPixelStageWithContext<Shader, W>) return shader.pixel(wide, pipeline::PixelContext<W>(wide, true, 0));
         else return shader.pixel(wide);
     }();
+    constexpr bool discards = !std::is_same_v<std::decay_t<decltype(out)>, LaneVec<4, Lanes<N>>>;
+    int kept = 0;
     for (int q = 0; q < N / 4; ++q) {
         std::array<P, 4> quad;
         for (int lane = 0; lane < 4; ++lane) {
@@ -147,7 +157,7 @@ void check_lanes_match(const Shader& shader, const typename Shader::template Pix
             std::memcpy(&quad[std::size_t(lane)], floats, sizeof(P));
         }
         for (int lane = 0; lane < 4; ++lane) {
-            const glm::vec4 one = [&] {
+            const auto one = [&] {
                 if constexpr (pipeline::HasPixelStageWithContext<Shader, P>) {
                     return shader.pixel(quad[std::size_t(lane)], pipeline::PixelContext<P>(quad, lane, true, 0));
                 } else {
@@ -155,9 +165,18 @@ void check_lanes_match(const Shader& shader, const typename Shader::template Pix
                 }
             }();
             INFO("quad " << q << ", lane " << lane);
-            CHECK(same_bits(pipeline::lane(out, 4 * q + lane), one));
+            if constexpr (discards) {  // std::optional against LaneDiscard
+                REQUIRE(out.kept[4 * q + lane] == one.has_value());
+                if (one) {
+                    ++kept;
+                    CHECK(same_bits(pipeline::lane(out.value, 4 * q + lane), *one));
+                }
+            } else {
+                CHECK(same_bits(pipeline::lane(out, 4 * q + lane), one));
+            }
         }
     }
+    return kept;
 }
 
 /// Fills every float of a wide stage input from `f` in [lo, hi).
@@ -165,6 +184,14 @@ template <class W>
 void fill(W& wide, Floats& f, float lo, float hi) {
     float* floats = reinterpret_cast<float*>(&wide);
     for (std::size_t i = 0; i < sizeof(W) / sizeof(float); ++i) floats[i] = f.next(lo, hi);
+}
+
+/// check_lanes_match on a wide input of floats from `f` in [lo, hi).
+template <int N, class Shader>
+int check_random_lanes(const Shader& shader, Floats& f, float lo, float hi) {
+    typename Shader::template PixelInT<Lanes<N>> wide;
+    fill(wide, f, lo, hi);
+    return check_lanes_match<N>(shader, wide);
 }
 
 }  // namespace
@@ -185,16 +212,147 @@ TEMPLATE_TEST_CASE_SIG("The blurs and the TextureShader on lanes match their one
     shaders::TextureShader present;
     present.texture = colour;
     for (int round = 0; round < 20; ++round) {
-        typename shaders::HorizontalBlurShader::PixelInT<Lanes<N>> h;
-        fill(h, f, -0.2f, 1.2f);
-        check_lanes_match<N>(horizontal, h);
-        typename shaders::VerticalBlurShader::PixelInT<Lanes<N>> v;
-        fill(v, f, -0.2f, 1.2f);
-        check_lanes_match<N>(vertical, v);
-        typename shaders::TextureShader::PixelInT<Lanes<N>> t;
-        fill(t, f, -0.2f, 1.2f);
-        check_lanes_match<N>(present, t);
+        check_random_lanes<N>(horizontal, f, -0.2f, 1.2f);
+        check_random_lanes<N>(vertical, f, -0.2f, 1.2f);
+        check_random_lanes<N>(present, f, -0.2f, 1.2f);
     }
+}
+
+namespace {
+
+/// Sets every lane of a lane-vector member from `f` in [lo, hi).
+template <int K, int N>
+void fill(LaneVec<K, Lanes<N>>& v, Floats& f, float lo, float hi) {
+    for (int k = 0; k < K; ++k)
+        for (int i = 0; i < N; ++i) v[k][i] = f.next(lo, hi);
+}
+
+/// A shadow map of random depths and the light-clip positions that land in it (and some that
+/// do not: x, y a little beyond [-1, 1]).
+template <int N>
+void fill_light_clip(LaneVec<4, Lanes<N>>& p, Floats& f) {
+    fill(p, f, -1.2f, 1.2f);
+    for (int i = 0; i < N; ++i) {
+        p.z[i] = f.next(0.0f, 1.0f);
+        p.w[i] = 1.0f;
+    }
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("The depth, snow, light, shadow and terrain shaders on lanes match their one-lane calls",
+                       "[lanes][shaders]", ((int N), N), 4, 8, 16) {
+    const raster::Surface colour = pattern(37, 23);
+    const raster::Surface normals = pattern(16, 16);
+    raster::Surface shadow_map(32, 32, raster::Format::R32_FLOAT);
+    Floats f;
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) shadow_map.store(x, y, glm::vec4(f.next(0.0f, 1.0f)));
+
+    shaders::DepthShader depth;
+    shaders::DepthBlurShader depth_blur;
+    shaders::GeometryShader snow;
+    snow.texture = colour;
+    shaders::GeometryDepthShader snow_depth;
+    snow_depth.texture = colour;
+    shaders::LightShader light;
+    light.texture = colour;
+    light.lights.light_direction = {glm::vec3(0.3f, -1.0f, 0.2f), glm::vec3(0.0f)};  // light 1 a point light
+    light.lights.light_position = {glm::vec3(0.0f), glm::vec3(0.2f, 0.5f, 0.1f)};
+    light.lights.diffuse_colour = {glm::vec3(0.8f), glm::vec3(0.5f, 0.4f, 0.3f)};
+    light.lights.range[1] = 1.5f;
+    light.lights.attenuation[1] = {1.0f, 0.5f, 0.25f};
+    shaders::ShadowShader cube;
+    cube.texture = colour;
+    cube.shadow.depth = shadow_map;
+    cube.light.diffuse_colour = glm::vec3(0.9f);
+    cube.light.ambient_colour = glm::vec3(0.1f);
+    shaders::TessellationQuadShader terrain;
+    terrain.texture = colour;
+    terrain.normal_map = normals;
+    terrain.shadow.depth = shadow_map;
+    terrain.light.ambient_colour = glm::vec3(0.15f);
+    shaders::TessellationQuadShader point_terrain = terrain;  // the point light: range and attenuation
+    point_terrain.light.light_direction = glm::vec3(0.0f);
+    point_terrain.light.light_position = glm::vec3(0.1f, 0.6f, 0.2f);
+    point_terrain.light.range = 1.2f;
+    point_terrain.light.attenuation = {1.0f, 0.3f, 0.2f};
+    shaders::TessellationQuadShader pcf_terrain = terrain;
+    pcf_terrain.shadow.sampler = shaders::shadow_pcf_sampler();
+
+    int snow_kept = 0, snow_lanes = 0;
+    for (int round = 0; round < 20; ++round) {
+        check_random_lanes<N>(depth, f, -1.0f, 1.0f);
+        check_random_lanes<N>(depth_blur, f, -1.0f, 1.0f);
+        typename shaders::GeometryShader::PixelInT<Lanes<N>> g;
+        fill(g, f, -0.2f, 1.2f);
+        snow_kept += check_lanes_match<N>(snow, g);
+        snow_lanes += N;
+        check_lanes_match<N>(snow_depth, g);
+        check_random_lanes<N>(light, f, -1.0f, 1.0f);
+        typename shaders::ShadowShader::PixelInT<Lanes<N>> c;
+        fill(c, f, -1.0f, 1.0f);
+        fill_light_clip(c.light_view_position, f);
+        check_lanes_match<N>(cube, c);
+        typename shaders::TessellationQuadShader::PixelInT<Lanes<N>> t;
+        fill(t, f, -1.0f, 1.0f);
+        fill(t.tex, f, -0.2f, 1.2f);
+        fill_light_clip(t.light_view_position, f);
+        check_lanes_match<N>(terrain, t);
+        check_lanes_match<N>(point_terrain, t);
+        check_lanes_match<N>(pcf_terrain, t);
+    }
+    // The snow's test saw lanes kept and lanes discarded.
+    CHECK(snow_kept > 0);
+    CHECK(snow_kept < snow_lanes);
+}
+
+TEMPLATE_TEST_CASE_SIG("log2, exp2 and pow on lanes: one implementation, accurate, D3D11's special values",
+                       "[lanes][hlsl]", ((int N), N), 4, 8, 16) {
+    namespace hl = pipeline::hlsl;
+    constexpr float inf = std::numeric_limits<float>::infinity();
+    // Every lane of every width is the one-lane function (lane 0 of four lanes).
+    Floats f;
+    for (int round = 0; round < 200; ++round) {
+        Lanes<N> x, y;
+        for (int i = 0; i < N; ++i) {
+            x[i] = std::ldexp(f.next(0.5f, 1.0f), int(f.next(-140.0f, 120.0f)));
+            y[i] = f.next(-40.0f, 40.0f);
+        }
+        const Lanes<N> l = pipeline::log2(x), e = pipeline::exp2(y), p = pipeline::pow(x, Lanes<N>(0.125f));
+        for (int i = 0; i < N; ++i) {
+            INFO("x " << x[i] << ", y " << y[i]);
+            CHECK(same_bits(l[i], hl::log2(x[i])));
+            CHECK(same_bits(e[i], hl::exp2(y[i])));
+            CHECK(same_bits(p[i], hl::pow(x[i], 0.125f)));
+            // Within a few ulp of the C library's (in double).
+            CHECK(std::abs(double(l[i]) - std::log2(double(x[i]))) <= 4e-7 * std::max(1.0, std::abs(std::log2(double(x[i])))));
+            CHECK(std::abs(double(e[i]) - std::exp2(double(y[i]))) <= 3e-7 * std::exp2(double(y[i])));
+        }
+    }
+    // Subnormal inputs and results.
+    CHECK(hl::log2(std::ldexp(1.0f, -140)) == -140.0f);
+    CHECK(hl::exp2(-140.0f) == std::ldexp(1.0f, -140));
+    CHECK(hl::exp2(-149.0f) == std::ldexp(1.0f, -149));
+    // Exact values and D3D11's special cases.
+    for (int k = -126; k <= 127; ++k) {
+        CHECK(hl::log2(std::ldexp(1.0f, k)) == float(k));
+        CHECK(hl::exp2(float(k)) == std::ldexp(1.0f, k));
+    }
+    CHECK(hl::log2(0.0f) == -inf);
+    CHECK(hl::log2(inf) == inf);
+    CHECK(std::isnan(hl::log2(-1.0f)));
+    CHECK(std::isnan(hl::log2(std::numeric_limits<float>::quiet_NaN())));
+    CHECK(hl::exp2(-inf) == 0.0f);
+    CHECK(hl::exp2(-200.0f) == 0.0f);
+    CHECK(hl::exp2(inf) == inf);
+    CHECK(hl::exp2(200.0f) == inf);
+    CHECK(std::isnan(hl::exp2(std::numeric_limits<float>::quiet_NaN())));
+    CHECK(hl::pow(0.0f, 32.0f) == 0.0f);
+    CHECK(hl::pow(0.7f, 0.0f) == 1.0f);
+    CHECK(hl::pow(1.0f, 37.5f) == 1.0f);
+    CHECK(std::isnan(hl::pow(-2.0f, 2.0f)));  // GPU pow: exp2(2 log2(-2))
+    CHECK(std::isnan(hl::pow(0.0f, 0.0f)));   // 0 x -inf
 }
 
 TEST_CASE("Renderer lanes: 0 is the CPU's native width, anything but 0, 1, 4, 8, 16 is refused", "[lanes]") {
