@@ -76,8 +76,9 @@ target_compile_definitions(tessera_glm INTERFACE ${TESSERA_GLM_DEFINITIONS})
 # Shaders compile in their users' translation units, so the flags that make one lane and N lanes
 # give the same bits travel with the headers: no contraction of a * b + c into an FMA (which
 # the AVX2 and AVX-512 kernels could do and one lane might not); -Wno-psabi quiets GCC's note on
-# passing 32- and 64-byte vectors.
-target_compile_options(tessera_glm INTERFACE -ffp-contract=off -Wno-psabi)
+# passing 32- and 64-byte vectors; -fno-math-errno lets sqrt of N lanes be one instruction
+# (errno is never read; the results are IEEE's either way).
+target_compile_options(tessera_glm INTERFACE -ffp-contract=off -fno-math-errno -Wno-psabi)
 target_compile_features(tessera_glm INTERFACE cxx_std_20)  # every library's headers are C++20
 set_target_properties(tessera_glm PROPERTIES EXPORT_NAME glm)
 

@@ -48,7 +48,9 @@ struct lane_vectors<16> {
 
 /// N floats, one per lane.
 template <int N>
-struct Lanes {
+// alignas: a 32- or 64-byte vector type is only 16-byte aligned in code built without AVX, and
+// the AVX2 and AVX-512 kernels' aligned loads would fault on such an object.
+struct alignas(4 * N) Lanes {
     static_assert(N == 4 || N == 8 || N == 16, "lane widths are 4, 8 and 16");
     using Vector = typename detail::lane_vectors<N>::floats;  ///< GCC's vector type
     static constexpr int size = N;  ///< lanes
@@ -76,7 +78,7 @@ struct Lanes {
 
 /// N lanes of a condition: all bits set (true) or clear (false) per lane.
 template <int N>
-struct LaneMask {
+struct alignas(4 * N) LaneMask {  // aligned as Lanes
     using Vector = typename detail::lane_vectors<N>::ints;  ///< GCC's vector type
     Vector v;  ///< -1 or 0 per lane
 
