@@ -5,6 +5,11 @@
 # 1 / (1/t0 + 1/t1); efficiency = ideal / t2, and the speed-up over one average CPU is
 # 2 x efficiency. Usage: scripts/bench-scaling.sh [ROUNDS] [BENCHMARK ...]
 # (default 3 rounds of FillFlat FillTextured SmallTriangles DepthOnly). Builds Release first.
+# A BENCHMARK is a name without BM_ and the thread count, then any further arguments: FillFlat
+# is BM_FillFlat/1/ and /2/; for benchmarks whose threads are named (BM_Frame/threads:N/dof:D,
+# the shaders' BM_*PixelShader/threads:N) the thread count goes in as threads:N, so Frame/dof:0
+# is BM_Frame/threads:1/dof:0/ and threads:2; Frame alone is the full frame, Frame/dof:1.
+# Say `scripts/bench-scaling.sh 3 Frame` for the canonical frame's figure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=${1:-3}
@@ -15,6 +20,16 @@ bash scripts/setup.sh
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build/release --target tessera_bench >/dev/null
 bench=./build/release/bench/tessera_bench
+filter() {  # the filter of benchmark $1 (see above) at $2 threads
+    local name=${1%%/*} rest=""
+    [[ $1 == */* ]] && rest=/${1#*/}
+    [[ $name == Frame && -z $rest ]] && rest=/dof:1
+    if "$bench" --benchmark_list_tests --benchmark_filter="^BM_$name/threads:" | grep -q .; then
+        echo "^BM_$name/threads:$2$rest/"
+    else
+        echo "^BM_$name/$2$rest/"
+    fi
+}
 ms() {  # ms per iteration of one benchmark run (real time)
     "$@" --benchmark_min_time=1.5 --benchmark_format=json 2>/dev/null |
         python3 -c 'import json,sys; r=json.load(sys.stdin)["benchmarks"][0]; print(r["real_time"] * {"ms":1,"us":1e-3,"ns":1e-6}[r["time_unit"]])'
@@ -24,11 +39,17 @@ echo "|---|---|---|---|---|---|---|---|"
 tmp=$(mktemp)
 for b in "${benchmarks[@]}"; do
     for ((r = 1; r <= rounds; ++r)); do
-        ms taskset -c 0 "$bench" --benchmark_filter="BM_$b/1/" >"$tmp" &
-        t1=$(ms taskset -c 1 "$bench" --benchmark_filter="BM_$b/1/")
+        one=$(filter "$b" 1)
+        two=$(filter "$b" 2)
+        for f in "$one" "$two"; do
+            "$bench" --benchmark_list_tests --benchmark_filter="$f" | grep -q . ||
+                { echo "bench-scaling.sh: no benchmark matches $f" >&2; exit 1; }
+        done
+        ms taskset -c 0 "$bench" --benchmark_filter="$one" >"$tmp" &
+        t1=$(ms taskset -c 1 "$bench" --benchmark_filter="$one")
         wait
         t0=$(cat "$tmp")
-        t2=$(ms "$bench" --benchmark_filter="BM_$b/2/")
+        t2=$(ms "$bench" --benchmark_filter="$two")
         python3 -c "t0,t1,t2=$t0,$t1,$t2; i=1/(1/t0+1/t1); print(f'| $b | $r | {t0:.1f} | {t1:.1f} | {t2:.1f} | {i:.1f} | {100*i/t2:.0f}% | {2*i/t2:.2f}x |')"
     done
 done

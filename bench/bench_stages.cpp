@@ -1,0 +1,199 @@
+// Front-end stages alone, one thread, rates as items_per_second:
+// - BM_DomainStage: domain points per second of the terrain's domain stage over one patch's
+//   points (a patch of the 100 x 100 grid under the default camera, all factors `factor`): the
+//   scene pass's TessellationQuadShader::domain (range(0) = 0; displaced surface point, world
+//   position, light 0's clip position) and the depth passes' DepthShader::domain (1);
+// - BM_TriangleSetup: triangle setups per second, raster::SetupBuffer::add_triangle (facing,
+//   fixed-point edge functions, bounds, interpolation planes) for 100k small screen triangles
+//   carrying `attributes` floats each (0: the shadow pass; 18: the terrain's pixel input);
+// - BM_ClipAndSetup: the same triangles from clip space through pipeline::clip_and_setup
+//   (clip tests, divide by w, viewport, setup), as the front end runs it per primitive;
+// - BM_Binning: set-up primitives per second sorted into 64 x 64 tiles (raster::TileBins).
+// Release builds only.
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
+
+#include "pipeline/front_end.hpp"
+#include "pipeline/tessellator.hpp"
+#include "pipeline/texture.hpp"
+#include "raster/clipper.hpp"
+#include "raster/setup_buffer.hpp"
+#include "raster/tile_bins.hpp"
+#include "scene/assets.hpp"
+#include "scene/camera.hpp"
+#include "scene/lights.hpp"
+#include "scene/meshes.hpp"
+#include "shaders_cpp/depth_shader.hpp"
+#include "shaders_cpp/tessellation_quad_shader.hpp"
+
+using namespace tessera;
+
+namespace {
+
+constexpr int width = 1280, height = 720;
+
+/// One patch's domain points through `shader.domain`, all factors `factor`.
+template <class Shader>
+void domain_stage(benchmark::State& st, Shader& shader, float factor) {
+    const scene::Assets assets = scene::generate_assets();
+    const pipeline::Texture2D heightmap(std::span<const std::uint8_t>(assets.heightmap.pixels), assets.heightmap.width,
+                                        assets.heightmap.height, 1);
+    const scene::Camera camera;
+    shader.matrices.view = camera.view();
+    shader.matrices.projection = camera.projection();
+    shader.tessellation.camera_position = camera.position();
+    shader.heightmap.texture = heightmap;
+    shader.validate();
+    // The patch in the middle of the grid.
+    const scene::Mesh patches = scene::terrain_patches();
+    const std::size_t patch = std::size_t(scene::terrain_patches_per_side / 2 * scene::terrain_patches_per_side +
+                                          scene::terrain_patches_per_side / 2);
+    typename Shader::InputPatch in;
+    for (int i = 0; i < 4; ++i) in[std::size_t(i)] = shader.vertex(patches.vertices[patches.indices[patch * 4 + std::size_t(i)]]);
+    typename Shader::OutputPatch out;
+    for (int i = 0; i < 4; ++i) out[std::size_t(i)] = shader.hull(in, i);
+    shaders::TessellationFactors factors{};
+    for (float& e : factors.edges) e = factor;
+    for (float& e : factors.inside) e = factor;
+    pipeline::TessellatorOutput tessellated;
+    pipeline::tessellate(Shader::tessellation_domain, Shader::partitioning, Shader::output_topology, factors.edges,
+                         factors.inside, tessellated);
+    using DomainOut = decltype(shader.domain(factors, glm::vec2(0.0f), out));
+    std::vector<DomainOut> results(tessellated.points.size());
+    for (auto _ : st) {
+        for (std::size_t i = 0; i < tessellated.points.size(); ++i) {
+            results[i] = shader.domain(factors, glm::vec2(tessellated.points[i]), out);
+        }
+        benchmark::DoNotOptimize(results.data());
+        benchmark::ClobberMemory();
+    }
+    st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(tessellated.points.size()));
+    st.counters["points/patch"] = double(tessellated.points.size());
+}
+
+/// args: shader (0 TessellationQuadShader, 1 DepthShader), factor.
+void BM_DomainStage(benchmark::State& st) {
+    const float factor = float(st.range(1));
+    if (st.range(0) == 0) {
+        shaders::TessellationQuadShader terrain;
+        const scene::DirectionalLight light;
+        terrain.light_matrices = {scene::light_view(light), scene::light_projection()};
+        domain_stage(st, terrain, factor);
+    } else {
+        shaders::DepthShader depth;
+        domain_stage(st, depth, factor);
+    }
+}
+BENCHMARK(BM_DomainStage)->ArgsProduct({{0, 1}, {2, 16, 64}})->ArgNames({"depth_shader", "factor"});
+
+/// 100k right triangles with legs of 4.5 pixels (about 10 pixels each) on a grid over the
+/// screen, clockwise (front-facing), in clip space (w = 1), each vertex followed by
+/// `attributes` floats.
+std::vector<float> small_triangles(int count, int attributes) {
+    std::vector<float> v;
+    const int columns = 260, stride = 4 + attributes;
+    v.reserve(std::size_t(count) * 3 * std::size_t(stride));
+    for (int i = 0; i < count; ++i) {
+        const float x = 4.8f * float(i % columns) + 0.3f, y = 4.8f * float((i / columns) % 148) + 0.2f;
+        const auto vertex = [&](float px, float py) {
+            v.insert(v.end(), {px / (0.5f * width) - 1.0f, 1.0f - py / (0.5f * height), 0.5f, 1.0f});
+            for (int a = 0; a < attributes; ++a) v.push_back(float(a) * 0.25f + px * 0.001f);
+        };
+        vertex(x, y);
+        vertex(x + 4.5f, y);
+        vertex(x, y + 4.5f);
+    }
+    return v;
+}
+
+constexpr int triangle_count = 100000;
+
+struct SetupInput {
+    int attributes;
+    int stride;
+    std::vector<float> clip;  ///< the triangles in clip space
+    raster::Viewport viewport = pipeline::full_viewport(width, height);
+    raster::RasterizerState state;
+    raster::Rect target{0, 0, width, height};
+    explicit SetupInput(int a) : attributes(a), stride(4 + a), clip(small_triangles(triangle_count, a)) {
+        state.cull = raster::CullMode::Back;
+    }
+    const float* vertex(int triangle, int k) const {
+        return clip.data() + (std::size_t(triangle) * 3 + std::size_t(k)) * std::size_t(stride);
+    }
+    /// Every triangle through clip_and_setup into `buffer`, as the front end runs it.
+    void clip_and_setup_all(raster::ClipBuffer& scratch, raster::SetupBuffer& buffer) const {
+        const raster::GuardBand band = raster::guard_band(viewport);
+        pipeline::FrontEndCounters counters;
+        buffer.reset(attributes, target, state);
+        for (int t = 0; t < triangle_count; ++t) {
+            const float* const v[3] = {vertex(t, 0), vertex(t, 1), vertex(t, 2)};
+            pipeline::clip_and_setup(v, stride, std::uint32_t(t), viewport, band, scratch, buffer, counters);
+        }
+    }
+};
+
+/// args: attributes.
+void BM_TriangleSetup(benchmark::State& st) {
+    const SetupInput in(int(st.range(0)));
+    std::vector<raster::ScreenVertex> screen(std::size_t(triangle_count) * 3);
+    for (int t = 0; t < triangle_count; ++t) {
+        for (int k = 0; k < 3; ++k) screen[std::size_t(t * 3 + k)] = pipeline::project(in.vertex(t, k), in.viewport);
+    }
+    raster::SetupBuffer buffer;
+    const auto run = [&] {
+        buffer.reset(in.attributes, in.target, in.state);
+        for (int t = 0; t < triangle_count; ++t) {
+            const raster::ScreenVertex v[3] = {screen[std::size_t(t * 3)], screen[std::size_t(t * 3 + 1)],
+                                               screen[std::size_t(t * 3 + 2)]};
+            const float* const a[3] = {in.vertex(t, 0) + 4, in.vertex(t, 1) + 4, in.vertex(t, 2) + 4};
+            buffer.add_triangle(v, a, std::uint32_t(t));
+        }
+    };
+    run();  // warm-up: the buffer at its steady size
+    for (auto _ : st) {
+        run();
+        benchmark::DoNotOptimize(buffer.primitives().data());
+    }
+    st.SetItemsProcessed(std::int64_t(st.iterations()) * triangle_count);
+    st.counters["set_up"] = double(buffer.stats().triangles);
+}
+BENCHMARK(BM_TriangleSetup)->Arg(0)->Arg(18)->ArgName("attributes")->Unit(benchmark::kMillisecond);
+
+/// args: attributes.
+void BM_ClipAndSetup(benchmark::State& st) {
+    const SetupInput in(int(st.range(0)));
+    raster::ClipBuffer scratch;
+    raster::SetupBuffer buffer;
+    in.clip_and_setup_all(scratch, buffer);  // warm-up
+    for (auto _ : st) {
+        in.clip_and_setup_all(scratch, buffer);
+        benchmark::DoNotOptimize(buffer.primitives().data());
+    }
+    st.SetItemsProcessed(std::int64_t(st.iterations()) * triangle_count);
+    st.counters["set_up"] = double(buffer.stats().triangles);
+}
+BENCHMARK(BM_ClipAndSetup)->Arg(0)->Arg(18)->ArgName("attributes")->Unit(benchmark::kMillisecond);
+
+void BM_Binning(benchmark::State& st) {
+    const SetupInput in(0);
+    raster::ClipBuffer scratch;
+    raster::SetupBuffer buffer;
+    in.clip_and_setup_all(scratch, buffer);
+    raster::TileBins bins;
+    bins.bin(buffer, width, height);  // warm-up: the bins at their steady size
+    for (auto _ : st) {
+        bins.bin(buffer, width, height);
+        benchmark::DoNotOptimize(bins.tile(0).data());
+    }
+    st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(buffer.primitives().size()));
+}
+BENCHMARK(BM_Binning)->Unit(benchmark::kMillisecond);
+
+}  // namespace
