@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <optional>
+#include <limits>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -13,23 +13,34 @@
 #include <glm/vec4.hpp>
 #include <imgui.h>
 
+#include "pipeline/lanes.hpp"
+
 namespace tessera::apps {
 
 namespace {
 
 /// The shader of imgui_impl_dx11: an orthographic projection of the display rectangle, the
-/// vertex colour unpacked from RGBA8, and texture(uv) * colour per pixel.
+/// vertex colour unpacked from RGBA8, and texture(uv) * colour per pixel. Its pixel stage is
+/// written over the lane type, so the back end runs it on the CPU's native lanes.
 struct ImGuiShader {
-    struct PixelIn {
-        glm::vec4 position;  // SV_Position
-        glm::vec2 uv;
-        glm::vec4 colour;
+    template <class F>
+    struct PixelInT {
+        pipeline::Vec4<F> position;  // SV_Position
+        pipeline::Vec2<F> uv;
+        pipeline::Vec4<F> colour;
     };
+    using PixelIn = PixelInT<float>;
 
     glm::vec2 scale{1.0f};   ///< clip.xy = pos * scale + offset
     glm::vec2 offset{0.0f};
     pipeline::TextureView texture;
     pipeline::SamplerState sampler;
+    /// A uv whose sample is known, and that sample: ImGui draws every untextured shape (window
+    /// backgrounds, frames, lines) with all three vertices at the font atlas's white texel, so
+    /// that uv arrives at every pixel exactly (a plane of three equal values) and its sample,
+    /// a function of uv alone, is the same value. NaN (no such uv) for other textures.
+    glm::vec2 known_uv{std::numeric_limits<float>::quiet_NaN()};
+    glm::vec4 known_sample{0.0f};
 
     PixelIn vertex(const ImDrawVert& v) const {
         constexpr float k = 1.0f / 255.0f;
@@ -39,12 +50,15 @@ struct ImGuiShader {
                 glm::vec4(float((c >> IM_COL32_R_SHIFT) & 0xFFu) * k, float((c >> IM_COL32_G_SHIFT) & 0xFFu) * k,
                           float((c >> IM_COL32_B_SHIFT) & 0xFFu) * k, float((c >> IM_COL32_A_SHIFT) & 0xFFu) * k)};
     }
-    /// Pixels of alpha 0 (the empty texels around glyphs, anti-aliasing fringes) are dropped:
-    /// with src alpha / inv src alpha blending they would leave the target as it is anyway.
-    std::optional<glm::vec4> pixel(const PixelIn& in) const {
-        const glm::vec4 c = texture.SampleLevel(sampler, in.uv, 0.0f) * in.colour;
-        if (!(c.w > 0.0f)) return std::nullopt;
-        return c;
+    /// No discard: a pixel of alpha 0 blended src alpha / inv src alpha leaves the target's bytes
+    /// as they are (src * 0 + dest * 1 is dest, stored back as the byte it was read from), so
+    /// the lane stage, which cannot discard, gives the same image.
+    template <class F>
+    pipeline::Vec4<F> pixel(const PixelInT<F>& in) const {
+        if (pipeline::all(in.uv.x == F(known_uv.x)) && pipeline::all(in.uv.y == F(known_uv.y))) {
+            return pipeline::Vec4<F>(known_sample) * in.colour;
+        }
+        return texture.SampleLevel(sampler, in.uv, 0.0f) * in.colour;
     }
 };
 
@@ -76,6 +90,8 @@ ImGuiRenderer::ImGuiRenderer(int threads) : renderer_(pipeline::RendererOptions{
     sampler_.filter = pipeline::Filter::Linear;  // imgui_impl_dx11 samples bilinearly
     sampler_.address_u = sampler_.address_v = pipeline::TextureAddressMode::Clamp;
     pipeline::validate(sampler_);
+    white_uv_ = glm::vec2(io.Fonts->TexUvWhitePixel.x, io.Fonts->TexUvWhitePixel.y);
+    white_sample_ = font_.SampleLevel(sampler_, white_uv_, 0.0f);
 
     io.Fonts->SetTexID(static_cast<ImTextureID>(&font_));
     io.BackendRendererUserData = this;
@@ -152,7 +168,10 @@ void ImGuiRenderer::render(const ImDrawData* draw_data, raster::Surface& target)
             if (scissor.empty()) continue;
             state.rasterizer.scissor = scissor;
             const auto* texture = static_cast<const pipeline::Texture2D*>(cmd.GetTexID());
-            shader.texture = texture ? pipeline::TextureView(*texture) : pipeline::TextureView(font_);
+            const bool font = !texture || texture == &font_;
+            shader.texture = font ? pipeline::TextureView(font_) : pipeline::TextureView(*texture);
+            shader.known_uv = font ? white_uv_ : glm::vec2(std::numeric_limits<float>::quiet_NaN());
+            shader.known_sample = font ? white_sample_ : glm::vec4(0.0f);
             stats_ += renderer_.draw(shader, vertices, indices,
                                      pipeline::DrawArgs{cmd.ElemCount, cmd.IdxOffset, std::int32_t(cmd.VtxOffset)},
                                      state, targets);

@@ -5,6 +5,9 @@
 
 #include <cstddef>
 
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
+
 #include "pipeline/pipeline.hpp"
 #include "pipeline/sampler.hpp"
 #include "pipeline/texture.hpp"
@@ -36,8 +39,9 @@ public:
 
     /// Draws `draw_data` (ImGui::GetDrawData() after ImGui::Render()) over `target`, the display
     /// rectangle (DisplayPos, DisplaySize) mapped onto the whole target: per vertex (pos, uv,
-    /// colour RGBA8 as float4) -> per pixel atlas(uv) * colour, blended src alpha / inv src
-    /// alpha (pixels of alpha 0 are skipped: blending would leave them as they are), no culling,
+    /// colour RGBA8 as float4) -> per pixel atlas(uv) * colour on the pipeline's native lanes,
+    /// blended src alpha / inv src alpha (pixels of alpha 0 leave the target's bytes as they
+    /// were), no culling,
     /// no depth, each command scissored to its ClipRect (truncated to whole pixels and clamped to
     /// the target, as imgui_impl_dx11 does). Draw data of another display size is scaled onto the
     /// target; ImDrawData::FramebufferScale is not used. Null or empty draw
@@ -56,6 +60,8 @@ private:
     void* context_ = nullptr;  ///< the ImGuiContext this renderer is the backend of
     pipeline::Texture2D font_;
     pipeline::SamplerState sampler_;
+    glm::vec2 white_uv_{0.0f};     ///< the atlas's white texel (ImFontAtlas::TexUvWhitePixel)
+    glm::vec4 white_sample_{0.0f};  ///< the atlas sampled there, for the shapes drawn with it
     pipeline::Renderer renderer_;
     int draw_calls_ = 0;
     pipeline::DrawStats stats_;

@@ -1,3 +1,11 @@
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT TESSERA_VIEWER)
+  # The GUI benchmark draws ImGui's windows through apps/imgui_renderer.cpp: viewer builds only.
+  list(REMOVE_ITEM bench_sources ${CMAKE_CURRENT_SOURCE_DIR}/bench_imgui.cpp)
+endif()
 add_executable(tessera_bench ${bench_sources})
 target_link_libraries(tessera_bench PRIVATE tessera_scene benchmark::benchmark)
+if(TESSERA_VIEWER)
+  target_sources(tessera_bench PRIVATE ${PROJECT_SOURCE_DIR}/apps/imgui_renderer.cpp)
+  target_link_libraries(tessera_bench PRIVATE PkgConfig::IMGUI)
+endif()
