@@ -2,14 +2,23 @@
 // iteration), at 1 and 2 threads (the benchmark's argument): the terrain's pixel shader
 // (TessellationQuadShader: two trilinear samples, normal mapping, one light, the shadow-map
 // compare), the LightShader's (two lights with the specular term) and the blurs' (9 taps).
+//
+// BM_PixelStage/<shader>/lanes:L: every shader of shaders_cpp/ (the nine of the seed, and the
+// GeometryDepthShader) on the same full-screen workload at 1 thread, with the one-lane pixel
+// stage (lanes:1) and the native width (lanes:N; shaders without a lane stage run one lane
+// there too): pixels per second as items_per_second. Shaders whose earlier stages are not a
+// vertex stage (tessellated, or with a geometry stage) get their pixel input from a full-screen
+// quad through ScreenPixels, which forwards the pixel stage in both forms.
 // Release builds only.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/matrix.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 
@@ -21,9 +30,14 @@
 #include "scene/camera.hpp"
 #include "scene/lights.hpp"
 #include "scene/meshes.hpp"
+#include "shaders_cpp/depth_blur_shader.hpp"
+#include "shaders_cpp/depth_shader.hpp"
+#include "shaders_cpp/geometry_shader.hpp"
 #include "shaders_cpp/horizontal_blur_shader.hpp"
 #include "shaders_cpp/light_shader.hpp"
+#include "shaders_cpp/shadow_shader.hpp"
 #include "shaders_cpp/tessellation_quad_shader.hpp"
+#include "shaders_cpp/texture_shader.hpp"
 #include "shaders_cpp/vertical_blur_shader.hpp"
 
 using namespace tessera;
@@ -40,7 +54,8 @@ pipeline::Texture2D texture_of(const scene::Image8& image) {
 
 struct Frame : bench::BenchTargets {
     scene::Mesh quad = scene::fullscreen_quad(width, height);
-    explicit Frame(int threads) : BenchTargets(width, height, raster::Format::R32G32B32A32_FLOAT, threads) {}
+    explicit Frame(int threads, int lanes = 0)
+        : BenchTargets(width, height, raster::Format::R32G32B32A32_FLOAT, threads, lanes) {}
     template <class Shader>
     pipeline::DrawStats draw(const Shader& shader) {
         depth.clear(glm::vec4(1.0f));
@@ -62,33 +77,41 @@ void measure(benchmark::State& st, Run&& run) {
         pixels += s.pixels_shaded;
     }
     st.counters["Mpixels/s"] = benchmark::Counter(double(pixels) / 1e6, benchmark::Counter::kIsRate);
+    st.SetItemsProcessed(std::int64_t(pixels));
     st.counters["allocs/iter"] = benchmark::Counter(double(allocations), benchmark::Counter::kAvgIterations);
 }
 
-/// The terrain's pixel stage over the whole screen: a full-screen quad whose vertices carry what
-/// the geometry stage would, for the plane seen from above (uv 0..1 across the screen as across
-/// the 100-unit terrain, a gently tilted tangent frame, Position3D and light 0's clip position).
-struct TerrainPixels {
-    using PixelIn = shaders::TessellationQuadShader::PixelIn;
-    const shaders::TessellationQuadShader* terrain = nullptr;
+/// The clip position of a fullscreen_quad vertex (pixel units, centred) at depth 0.5.
+glm::vec4 screen_clip(const scene::MeshVertex& v) {
+    return {v.position.x / (0.5f * width), v.position.y / (0.5f * height), 0.5f, 1.0f};
+}
 
-    PixelIn vertex(const scene::MeshVertex& v) const {
-        const glm::vec3 world(v.tex.x * 100.0f - 50.0f, 2.0f, v.tex.y * 100.0f - 50.0f);
-        const glm::vec3 n = glm::normalize(glm::vec3(0.2f, 1.0f, 0.1f));
-        const glm::vec3 b = glm::normalize(glm::cross(glm::vec3(1, 0, 0), n));
-        return {glm::vec4(v.position.x / (0.5f * width), v.position.y / (0.5f * height), 0.5f, 1.0f),
-                v.tex,
-                n,
-                glm::cross(n, b),
-                b,
-                world,
-                shaders::to_light_clip(terrain->light_matrices, glm::vec4(world, 1.0f))};
+/// A shader's pixel stage over the whole screen: `make` gives its pixel input per vertex of the
+/// full-screen quad, as its earlier stages would; the pixel stage is the shader's, one lane and
+/// (where it has one) on lanes.
+template <class Shader, class PixelIn, class Make>
+struct ScreenPixels {
+    const Shader* shader;
+    Make make;
+    PixelIn vertex(const scene::MeshVertex& v) const { return make(v); }
+    template <class P>
+    auto pixel(const P& in) const -> decltype(shader->pixel(in)) {
+        return shader->pixel(in);
     }
-    glm::vec4 pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const { return terrain->pixel(in, quad); }
+    template <class P>
+    auto pixel(const P& in, const pipeline::PixelContext<P>& quad) const -> decltype(shader->pixel(in, quad)) {
+        return shader->pixel(in, quad);
+    }
 };
+template <class PixelIn, class Shader, class Make>
+ScreenPixels<Shader, PixelIn, Make> screen_pixels(const Shader& shader, Make make) {
+    return {&shader, make};
+}
 
-void BM_TerrainPixelShader(benchmark::State& st) {
-    Frame f(int(st.range(0)));
+/// The terrain's pixel stage: the vertices carry what the geometry stage would, for the plane
+/// seen from above (uv 0..1 across the screen as across the 100-unit terrain, a gently tilted
+/// tangent frame, Position3D and light 0's clip position); pcf: the 2 x 2 shadow filter.
+void terrain_pixels(benchmark::State& st, Frame& f, bool pcf) {
     const scene::Assets assets = scene::generate_assets();
     const pipeline::Texture2D normal_map = texture_of(assets.normalmap), colour = texture_of(assets.terrain);
     raster::Surface shadow_map(scene::shadow_map_size, scene::shadow_map_size, raster::Format::D32_FLOAT);
@@ -100,10 +123,21 @@ void BM_TerrainPixelShader(benchmark::State& st) {
     terrain.light = {light.ambient, light.diffuse, glm::vec3(0.0f), light.direction};
     terrain.light_matrices = {scene::light_view(light), scene::light_projection()};
     terrain.shadow.depth = shadow_map;
-    if (st.range(1)) terrain.shadow.sampler = shaders::shadow_pcf_sampler();
+    if (pcf) terrain.shadow.sampler = shaders::shadow_pcf_sampler();
     terrain.validate();
-    const TerrainPixels shader{&terrain};
+    const auto shader = screen_pixels<shaders::TessellationQuadShader::PixelIn>(terrain, [&terrain](const scene::MeshVertex& v) {
+        const glm::vec3 world(v.tex.x * 100.0f - 50.0f, 2.0f, v.tex.y * 100.0f - 50.0f);
+        const glm::vec3 n = glm::normalize(glm::vec3(0.2f, 1.0f, 0.1f));
+        const glm::vec3 b = glm::normalize(glm::cross(glm::vec3(1, 0, 0), n));
+        return shaders::TessellationQuadShader::PixelIn{screen_clip(v), v.tex, n, glm::cross(n, b), b, world,
+                                                        shaders::to_light_clip(terrain.light_matrices, glm::vec4(world, 1.0f))};
+    });
     measure(st, [&] { return f.draw(shader); });
+}
+
+void BM_TerrainPixelShader(benchmark::State& st) {
+    Frame f(int(st.range(0)));
+    terrain_pixels(st, f, st.range(1) != 0);
 }
 BENCHMARK(BM_TerrainPixelShader)
     ->ArgsProduct({{1, 2}, {0, 1}})
@@ -154,13 +188,15 @@ void BM_TerrainDraw(benchmark::State& st) {
 }
 BENCHMARK(BM_TerrainDraw)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_LightPixelShader(benchmark::State& st) {
-    Frame f(int(st.range(0)));
-    const raster::Surface white = [] {
-        raster::Surface s(1, 1, raster::Format::R8G8B8A8_UNORM);
-        s.clear(glm::vec4(1.0f));
-        return s;
-    }();
+/// A 1 x 1 white RGBA8 texture (the objects' texture in the frame).
+raster::Surface white_texture() {
+    raster::Surface s(1, 1, raster::Format::R8G8B8A8_UNORM);
+    s.clear(glm::vec4(1.0f));
+    return s;
+}
+
+void light_pixels(benchmark::State& st, Frame& f) {
+    const raster::Surface white = white_texture();
     const scene::DirectionalLight light0;
     const scene::PointLight light1;
     shaders::LightShader shader;
@@ -177,26 +213,42 @@ void BM_LightPixelShader(benchmark::State& st) {
     shader.validate();
     measure(st, [&] { return f.draw(shader); });
 }
+
+void BM_LightPixelShader(benchmark::State& st) {
+    Frame f(int(st.range(0)));
+    light_pixels(st, f);
+}
 BENCHMARK(BM_LightPixelShader)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
 
-/// A scene texture with varied colours and a depth map that is far everywhere (every pixel
-/// blurs: the blur's slow path).
-template <class Blur>
-void blur_benchmark(benchmark::State& st) {
-    Frame f(int(st.range(0)));
-    raster::Surface scene_texture(width, height, raster::Format::R32G32B32A32_FLOAT);
+/// A render texture of the frame's size with varied colours.
+raster::Surface scene_texture() {
+    raster::Surface s(width, height, raster::Format::R32G32B32A32_FLOAT);
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x)
-            scene_texture.store(x, y, glm::vec4(float(x % 17) / 16.0f, float(y % 13) / 12.0f, float((x + y) % 7) / 6.0f, 1.0f));
+            s.store(x, y, glm::vec4(float(x % 17) / 16.0f, float(y % 13) / 12.0f, float((x + y) % 7) / 6.0f, 1.0f));
+    return s;
+}
+
+/// The scene texture and a depth map that is far everywhere (every pixel blurs: the blur's slow
+/// path).
+template <class Blur>
+void blur_pixels(benchmark::State& st, Frame& f) {
+    const raster::Surface scene = scene_texture();
     raster::Surface depth_map(width, height, raster::Format::R32_FLOAT);
     depth_map.clear(glm::vec4(1.0f));
     Blur shader;
     shader.matrices.projection = scene::orthographic_pixels(width, height);
     shader.screen.screen_size = float(Blur::direction == shaders::BlurDirection::Horizontal ? width : height);
-    shader.texture = scene_texture;
+    shader.texture = scene;
     shader.depth_map = depth_map;
     shader.validate();
     measure(st, [&] { return f.draw(shader); });
+}
+
+template <class Blur>
+void blur_benchmark(benchmark::State& st) {
+    Frame f(int(st.range(0)));
+    blur_pixels<Blur>(st, f);
 }
 
 void BM_HorizontalBlurPixelShader(benchmark::State& st) { blur_benchmark<shaders::HorizontalBlurShader>(st); }
@@ -204,5 +256,101 @@ BENCHMARK(BM_HorizontalBlurPixelShader)->Arg(1)->Arg(2)->ArgName("threads")->Uni
 
 void BM_VerticalBlurPixelShader(benchmark::State& st) { blur_benchmark<shaders::VerticalBlurShader>(st); }
 BENCHMARK(BM_VerticalBlurPixelShader)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The quad's own vertex stage for shaders that draw it as they are (orthographic pixels).
+shaders::MatrixBuffer quad_matrices() { return {glm::mat4(1.0f), glm::mat4(1.0f), scene::orthographic_pixels(width, height)}; }
+
+void depth_pixels(benchmark::State& st, Frame& f) {
+    const shaders::DepthShader depth;
+    const auto shader = screen_pixels<shaders::DepthShader::PixelIn>(depth, [](const scene::MeshVertex& v) {
+        return shaders::DepthShader::PixelIn{screen_clip(v), screen_clip(v)};
+    });
+    measure(st, [&] { return f.draw(shader); });
+}
+
+void depth_blur_pixels(benchmark::State& st, Frame& f) {
+    shaders::DepthBlurShader shader;
+    shader.matrices = quad_matrices();
+    shader.validate();
+    measure(st, [&] { return f.draw(shader); });
+}
+
+/// The snowflake (trilinear, clamp, alpha clip) stretched over the screen: magnified, about half
+/// of its pixels discarded. depth: the depth pass's GeometryDepthShader.
+template <class Shader>
+void snow_pixels(benchmark::State& st, Frame& f) {
+    const scene::Assets assets = scene::generate_assets();
+    const pipeline::Texture2D snowflake = texture_of(assets.snowflake);
+    Shader snow;
+    snow.texture = snowflake;
+    snow.validate();
+    const auto shader = screen_pixels<typename Shader::PixelIn>(snow, [](const scene::MeshVertex& v) {
+        return typename Shader::PixelIn{screen_clip(v), v.tex, screen_clip(v)};
+    });
+    measure(st, [&] { return f.draw(shader); });
+}
+
+void texture_pixels(benchmark::State& st, Frame& f) {
+    const raster::Surface scene = scene_texture();
+    shaders::TextureShader shader;
+    shader.matrices = quad_matrices();
+    shader.texture = scene;
+    shader.validate();
+    measure(st, [&] { return f.draw(shader); });
+}
+
+/// The cube's shader over the screen: the quad laid on the terrain's plane (world y = 2, facing
+/// up, 100 units across) with the view undoing that, so that it still fills the screen, lit by
+/// light 0 through a shadow map that is far everywhere (every pixel inside the light's frustum
+/// compares and is lit).
+void shadow_pixels(benchmark::State& st, Frame& f) {
+    const raster::Surface white = white_texture();
+    raster::Surface shadow_map(scene::shadow_map_size, scene::shadow_map_size, raster::Format::D32_FLOAT);
+    shadow_map.clear(glm::vec4(1.0f));
+    const scene::DirectionalLight light;
+    shaders::ShadowShader shader;
+    glm::mat4 world(0.0f);
+    world[0] = glm::vec4(100.0f / float(width), 0.0f, 0.0f, 0.0f);
+    world[1] = glm::vec4(0.0f, 0.0f, 100.0f / float(height), 0.0f);
+    world[2] = glm::vec4(0.0f, -1.0f, 0.0f, 0.0f);
+    world[3] = glm::vec4(0.0f, 2.0f, 0.0f, 1.0f);
+    shader.matrices = {world, glm::inverse(world), scene::orthographic_pixels(width, height)};
+    shader.light_matrices = {scene::light_view(light), scene::light_projection()};
+    shader.light.ambient_colour = light.ambient;
+    shader.light.diffuse_colour = light.diffuse;
+    shader.light.light_direction = light.direction;
+    shader.shadow.depth = shadow_map;
+    shader.texture = white;
+    shader.validate();
+    measure(st, [&] { return f.draw(shader); });
+}
+
+/// Registers BM_PixelStage/<name>/lanes:1 and /lanes:N (the native width) at 1 thread.
+void register_pixel_stage(const std::string& name, void (*setup)(benchmark::State&, Frame&)) {
+    __builtin_cpu_init();  // before static constructors have run it: the native width is asked here
+    for (const int lanes : {1, int(pipeline::native_lane_width())}) {
+        benchmark::RegisterBenchmark(("BM_PixelStage/" + name + "/lanes:" + std::to_string(lanes)).c_str(),
+                                     [setup, lanes](benchmark::State& st) {
+                                         Frame f(1, lanes);
+                                         setup(st, f);
+                                     })
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+    }
+}
+
+const bool registered = [] {
+    register_pixel_stage("TessellationQuadShader", [](benchmark::State& st, Frame& f) { terrain_pixels(st, f, false); });
+    register_pixel_stage("DepthShader", depth_pixels);
+    register_pixel_stage("DepthBlurShader", depth_blur_pixels);
+    register_pixel_stage("GeometryShader", snow_pixels<shaders::GeometryShader>);
+    register_pixel_stage("GeometryDepthShader", snow_pixels<shaders::GeometryDepthShader>);
+    register_pixel_stage("TextureShader", texture_pixels);
+    register_pixel_stage("HorizontalBlurShader", blur_pixels<shaders::HorizontalBlurShader>);
+    register_pixel_stage("VerticalBlurShader", blur_pixels<shaders::VerticalBlurShader>);
+    register_pixel_stage("LightShader", light_pixels);
+    register_pixel_stage("ShadowShader", shadow_pixels);
+    return true;
+}();
 
 }  // namespace

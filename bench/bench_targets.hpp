@@ -12,8 +12,11 @@ struct BenchTargets {
     pipeline::PipelineState state;
     pipeline::Renderer renderer;
 
-    BenchTargets(int width, int height, raster::Format colour_format, int threads)
-        : colour(width, height, colour_format), depth(width, height, raster::Format::D32_FLOAT), renderer({threads}) {
+    /// lanes: the pixel stage's (pipeline::RendererOptions::lanes; 0 the native width).
+    BenchTargets(int width, int height, raster::Format colour_format, int threads, int lanes = 0)
+        : colour(width, height, colour_format),
+          depth(width, height, raster::Format::D32_FLOAT),
+          renderer({threads, raster::TileBins::default_tile_size, lanes}) {
         targets.color[0] = &colour;
         targets.depth = &depth;
         state.viewport = pipeline::full_viewport(width, height);
