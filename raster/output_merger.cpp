@@ -63,6 +63,13 @@ glm::vec4 blend(const TargetBlend& st, glm::vec4 src, glm::vec4 dest, const glm:
         src = glm::clamp(src, 0.0f, 1.0f);
         dest = glm::clamp(dest, 0.0f, 1.0f);
     }
+    // BlendState::alpha() (the GUI's every pixel) without the general factors and operations:
+    // the same products and sums in the same order as below, so the same bits.
+    if (st.src == Blend::SrcAlpha && st.dest == Blend::InvSrcAlpha && st.op == BlendOp::Add &&
+        st.src_alpha == Blend::One && st.dest_alpha == Blend::InvSrcAlpha && st.op_alpha == BlendOp::Add) {
+        const float a = src.w, inv = 1.0f - src.w;
+        return {src.x * a + dest.x * inv, src.y * a + dest.y * inv, src.z * a + dest.z * inv, src.w * 1.0f + dest.w * inv};
+    }
     // Min and Max ignore the factors (D3D11_BLEND_OP_MIN / MAX).
     const glm::vec4 fs = factor_of(st.src, src, dest, constant);
     const glm::vec4 fd = factor_of(st.dest, src, dest, constant);
