@@ -88,9 +88,10 @@ void Renderer::merge_chunks(std::size_t count, DrawStats& stats) {
         if (f.domain_out.size() < domain_out) f.domain_out.resize(domain_out);
         if (f.emitted.size() < emitted) f.emitted.resize(emitted);
     }
+    // The chunks' primitives after one another, copied in parallel.
+    primitives_.append(count, [this](std::size_t c) -> const raster::SetupBuffer& { return chunks_[c].primitives; }, pool_);
     for (std::size_t c = 0; c < count; ++c) {
         const FrontEndChunk& chunk = chunks_[c];
-        primitives_.append(chunk.primitives);
         stats.non_finite += chunk.counters.non_finite;
         stats.clipped_away += chunk.counters.clipped_away;
         stats.patches_culled += chunk.patches_culled;

@@ -16,21 +16,28 @@ void SetupBuffer::reset(int attribute_count, const Rect& clip, const RasterizerS
     stats_ = {};
 }
 
-void SetupBuffer::append(const SetupBuffer& other) {
+void SetupBuffer::check_appendable(const SetupBuffer& other) const {
     if (other.attribute_count_ != attribute_count_) {
         throw std::invalid_argument("appending primitives of " + std::to_string(other.attribute_count_) +
                                     " attributes to a buffer of " + std::to_string(attribute_count_));
     }
-    const auto offset = std::uint32_t(planes_.size());
+}
+
+void SetupBuffer::add_stats(const SetupStats& other) {
+    stats_.triangles += other.triangles;
+    stats_.lines += other.lines;
+    stats_.points += other.points;
+    stats_.culled += other.culled;
+}
+
+void SetupBuffer::copy_in(const SetupBuffer& other, const std::array<std::size_t, 2>& start) {
+    const auto offset = std::uint32_t(start[1]);
+    PrimitiveSetup* out = primitives_.data() + start[0];
     for (PrimitiveSetup p : other.primitives_) {
         p.attributes += offset;
-        primitives_.push_back(p);
+        *out++ = p;
     }
-    planes_.insert(planes_.end(), other.planes_.begin(), other.planes_.end());
-    stats_.triangles += other.stats_.triangles;
-    stats_.lines += other.stats_.lines;
-    stats_.points += other.stats_.points;
-    stats_.culled += other.stats_.culled;
+    std::copy(other.planes_.begin(), other.planes_.end(), planes_.begin() + std::ptrdiff_t(start[1]));
 }
 
 void SetupBuffer::push(PrimitiveSetup s, const ScreenVertex* v, const float* const* attributes, int count,
