@@ -273,6 +273,7 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
             }
             Wide in;
             std::memcpy(&in, across, sizeof in);
+            const ScopedLiveLanes live(mask);  // sampling skips the lanes not covered
             const auto result = [&] {
                 if constexpr (requires(const PixelContext<Wide>& c) { shader.pixel(in, c); }) {
                     return shader.pixel(in, PixelContext<Wide>(in, prim.front_face, prim.primitive_id));

@@ -371,6 +371,24 @@ inline void set_lane(LaneVec<4, Lanes<N>>& v, int i, const glm::vec4& c) {
     v.w[i] = c.w;
 }
 
+/// The lanes whose results the back end keeps in the pixel-stage call running on this thread
+/// (bit i for lane i; all outside one). Sampling skips the others where it goes lane by lane:
+/// a lane that is not covered is there only for its quad's derivatives of the inputs, and its
+/// colour is never written. Set by the back end with ScopedLiveLanes.
+inline thread_local unsigned live_lanes = ~0u;
+
+/// Sets live_lanes for a scope.
+class ScopedLiveLanes {
+public:
+    explicit ScopedLiveLanes(unsigned mask) : previous_(live_lanes) { live_lanes = mask; }
+    ~ScopedLiveLanes() { live_lanes = previous_; }
+    ScopedLiveLanes(const ScopedLiveLanes&) = delete;
+    ScopedLiveLanes& operator=(const ScopedLiveLanes&) = delete;
+
+private:
+    unsigned previous_;
+};
+
 // ---------------------------------------------------------------------------------------------
 // Stage structs over lanes. A stage struct template T<F> of floats and Vec<K, F> members (T<float>
 // is the plain struct the one-lane stage takes) is, for F = Lanes<N>, the same members with each

@@ -449,8 +449,11 @@ inline LaneVec<4, Lanes<N>> TextureMethods<Derived>::SampleLevel(const SamplerSt
         if (sampler.address_u == TextureAddressMode::Clamp) return point_samples<TextureAddressMode::Clamp>(level0, uv);
         if (sampler.address_u == TextureAddressMode::Wrap) return point_samples<TextureAddressMode::Wrap>(level0, uv);
     }
-    LaneVec<4, Lanes<N>> out;
-    for (int i = 0; i < N; ++i) set_lane(out, i, sample_lod(tex, sampler, lane(uv, i), clamped));
+    LaneVec<4, Lanes<N>> out(0.0f);
+    for (unsigned m = live_lanes & ((1u << N) - 1u); m; m &= m - 1) {
+        const int i = __builtin_ctz(m);
+        set_lane(out, i, sample_lod(tex, sampler, lane(uv, i), clamped));
+    }
     return out;
 }
 
@@ -462,16 +465,22 @@ inline LaneVec<4, Lanes<N>> TextureMethods<Derived>::Sample(const SamplerState& 
     const TextureView tex = self();
     // One level read the same at every LOD: SampleLevel's path, as the one-lane SampleGrad.
     if (tex.bound() && lod_irrelevant(tex, sampler)) {
-        LaneVec<4, Lanes<N>> out;
+        LaneVec<4, Lanes<N>> out(0.0f);
         const bool point = !filter_mag_linear(sampler.filter) && sampler.address_u == sampler.address_v;
         const raster::Surface& level0 = tex.levels()[0];
         if (point && sampler.address_u == TextureAddressMode::Clamp) return point_samples<TextureAddressMode::Clamp>(level0, uv);
         if (point && sampler.address_u == TextureAddressMode::Wrap) return point_samples<TextureAddressMode::Wrap>(level0, uv);
-        for (int i = 0; i < N; ++i) set_lane(out, i, sample_lod(tex, sampler, lane(uv, i), 0.0f));
+        for (unsigned m = live_lanes & ((1u << N) - 1u); m; m &= m - 1) {
+            const int i = __builtin_ctz(m);
+            set_lane(out, i, sample_lod(tex, sampler, lane(uv, i), 0.0f));
+        }
         return out;
     }
-    LaneVec<4, Lanes<N>> out;
-    for (int i = 0; i < N; ++i) set_lane(out, i, SampleGrad(sampler, lane(uv, i), lane(ddx_uv, i), lane(ddy_uv, i)));
+    LaneVec<4, Lanes<N>> out(0.0f);
+    for (unsigned m = live_lanes & ((1u << N) - 1u); m; m &= m - 1) {
+        const int i = __builtin_ctz(m);
+        set_lane(out, i, SampleGrad(sampler, lane(uv, i), lane(ddx_uv, i), lane(ddy_uv, i)));
+    }
     return out;
 }
 
@@ -480,7 +489,7 @@ template <int N>
 inline Lanes<N> TextureMethods<Derived>::SampleCmpLevelZero(const SamplerState& sampler, const LaneVec<2, Lanes<N>>& uv,
                                                             Lanes<N> compare_value, LaneMask<N> active) const noexcept {
     Lanes<N> out(0.0f);
-    for (unsigned m = active.bits(); m; m &= m - 1) {
+    for (unsigned m = active.bits() & live_lanes; m; m &= m - 1) {
         const int i = __builtin_ctz(m);
         out[i] = SampleCmpLevelZero(sampler, lane(uv, i), compare_value[i]);
     }
