@@ -136,7 +136,8 @@ if(TESSERA_VIEWER)
   list(REMOVE_ITEM app_sources ${CMAKE_CURRENT_SOURCE_DIR}/apps/view_unavailable.cpp)
 else()
   list(REMOVE_ITEM app_sources ${CMAKE_CURRENT_SOURCE_DIR}/apps/view_command.cpp
-                               ${CMAKE_CURRENT_SOURCE_DIR}/apps/imgui_renderer.cpp)
+                               ${CMAKE_CURRENT_SOURCE_DIR}/apps/imgui_renderer.cpp
+                               ${CMAKE_CURRENT_SOURCE_DIR}/apps/history_panel.cpp)
 endif()
 add_executable(tessera ${app_sources})
 target_link_libraries(tessera PRIVATE tessera_scene CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -11,5 +11,7 @@ void add_render_command(CLI::App& app);
 void add_rasterize_command(CLI::App& app);
 /// `tessera tessellate`: the fixed-function tessellator's output for one patch.
 void add_tessellate_command(CLI::App& app);
+/// `tessera inspect --pixel X,Y`: the pixel history of one pixel of the frame.
+void add_inspect_command(CLI::App& app);
 
 }  // namespace tessera::apps

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     tessera::apps::add_render_command(app);
     tessera::apps::add_rasterize_command(app);
     tessera::apps::add_tessellate_command(app);
+    tessera::apps::add_inspect_command(app);
     tessera::apps::add_assets_command(app);
     tessera::apps::add_view_command(app);
     try {

@@ -22,6 +22,7 @@
 #include "apps/interrupt.hpp"
 #include "apps/validators.hpp"
 #include "raster/surface.hpp"
+#include "scene/buffer_views.hpp"
 #include "scene/camera_path.hpp"
 #include "scene/frame.hpp"
 #include "scene/png_io.hpp"
@@ -99,6 +100,7 @@ void add_render_command(CLI::App& app) {
         std::string out = "frame.png";
         int frames = 1;
         std::string path;
+        std::string view = "frame";
     };
     auto options = std::make_shared<Options>();
     CLI::App* render = app.add_subcommand(
@@ -118,6 +120,14 @@ void add_render_command(CLI::App& app) {
         "Camera path JSON: {\"poses\": [{\"t\": 0, \"camera\": [x,y,z,yaw,pitch]}, ...]}, t in seconds, strictly "
         "increasing; frame i of N is at t_i = t_first + (t_last - t_first) i / (N - 1), its pose interpolated "
         "linearly, its snow at --time + t_i");
+    std::string view_names;
+    for (const std::string_view name : scene::buffer_view_names()) view_names += (view_names.empty() ? "" : ", ") + std::string(name);
+    render
+        ->add_option("--view", options->view,
+                     "Write a buffer view in place of the frame: " + view_names +
+                         " (targets of the passes, terrain diagnostics; README: buffer views)")
+        ->check(CLI::IsMember(std::vector<std::string>(scene::buffer_view_names().begin(), scene::buffer_view_names().end())))
+        ->capture_default_str();
     frames->needs(path);
     path->needs(frames);
 
@@ -140,9 +150,14 @@ void add_render_command(CLI::App& app) {
 
         scene::FrameRenderer renderer(options->frame.threads, options->assets, options->frame.lane_count());
         scene::FrameStats frame_stats, sums;
+        const scene::BufferView view = *scene::parse_buffer_view(options->view);
+        // The frame (with its stats), or a buffer view of it.
+        const auto image = [&] {
+            if (view != scene::BufferView::Frame) return scene::render_view(renderer, settings, view);
+            return scene::to_image(renderer.render(settings, &frame_stats));
+        };
         if (!camera_path) {
-            const raster::Surface& frame = renderer.render(settings, &frame_stats);
-            scene::save_png(out, scene::to_image(frame));
+            scene::save_png(out, image());
             if (options->stats) print_stats(std::cout, frame_stats, 1);
             return;
         }
@@ -156,8 +171,7 @@ void add_render_command(CLI::App& app) {
                 const float t = camera_path->frame_time(i, count);
                 settings.camera = camera_path->at(t);
                 settings.time = options->frame.time + t;
-                const raster::Surface& frame = renderer.render(settings, &frame_stats);
-                scene::save_png(numbered(out, i, count), scene::to_image(frame));
+                scene::save_png(numbered(out, i, count), image());
             } catch (...) {
                 std::cerr << "\n";  // the error goes on a line of its own, not after the progress bar
                 throw;

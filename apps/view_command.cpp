@@ -12,6 +12,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -24,11 +25,14 @@
 #include <imgui_impl_sdl.h>
 
 #include "apps/frame_options.hpp"
+#include "apps/history_panel.hpp"
 #include "apps/imgui_renderer.hpp"
 #include "apps/validators.hpp"
 #include "raster/surface.hpp"
+#include "scene/buffer_views.hpp"
 #include "scene/camera.hpp"
 #include "scene/frame.hpp"
+#include "scene/pixel_history.hpp"
 #include "scene/png_io.hpp"
 
 namespace tessera::apps {
@@ -48,7 +52,17 @@ struct ViewOptions {
     std::string keys;           ///< the key script
     bool print_pose = false;
     bool stats = false;         ///< mean timings on stderr at exit
+    std::string click;          ///< "X,Y": a scripted left click in the window after the first frame
 };
+
+/// --click's "X,Y" (window pixels).
+std::pair<int, int> parse_click(const std::string& text) {
+    int x = -1, y = -1;
+    char tail = 0;
+    if (std::sscanf(text.c_str(), "%d,%d%c", &x, &y, &tail) != 2 || x < 0 || y < 0)
+        throw std::invalid_argument("--click '" + text + "' is not X,Y in window pixels (whole numbers >= 0)");
+    return {x, y};
+}
 
 /// One step of a --keys script: these keys held for `frames` frames.
 struct KeyStep {
@@ -270,6 +284,12 @@ private:
     void resize_to_output();
     void build_panel();
     void save_screenshot(const std::string& file);
+    /// Picks the frame's pixel under window position (wx, wy): its history for the panel.
+    void pick(int wx, int wy);
+    /// Pushes a left click at window position (x, y), as a user's click arrives.
+    void push_click(int x, int y) const;
+    /// The frame (or the buffer view) into composed_, with the marker of the picked pixel.
+    void compose(const raster::Surface& back_buffer);
 
     ViewOptions options_;
     int threads_ = 1;
@@ -296,6 +316,11 @@ private:
     bool reused_ = false;                      ///< this frame showed frame_ again
     raster::Surface composed_;     ///< the frame plus the GUI, as uploaded
     std::vector<std::uint8_t> readback_;
+
+    std::optional<scene::PixelHistory> history_;  ///< of the pixel picked last
+    std::string pick_error_;                       ///< why the last pick or view failed
+    int view_ = 0, rendered_view_ = 0;             ///< the buffer view (scene::BufferView), shown / rendered
+    scene::Image8 view_image_;                     ///< the buffer view, as last rendered
 
     std::array<bool, SDL_NUM_SCANCODES> held_{};
     bool mouse_rotation_ = false;
@@ -390,9 +415,19 @@ void Viewer::handle(const SDL_Event& e) {
                 quit_ = true;
             } else if (code == SDL_SCANCODE_F1) {
                 show_gui_ = !show_gui_;
+            } else if (code == SDL_SCANCODE_P) {  // pick the pixel under the mouse
+                int mx = 0, my = 0;
+                SDL_GetMouseState(&mx, &my);
+                pick(mx, my);
             }
             break;
         }
+        case SDL_MOUSEBUTTONDOWN:
+            // A click on the frame (not on a panel, not while the mouse turns the camera) picks.
+            if (e.button.button == SDL_BUTTON_LEFT && !mouse_rotation_ && !(show_gui_ && io.WantCaptureMouse)) {
+                pick(e.button.x, e.button.y);
+            }
+            break;
         case SDL_MOUSEMOTION:
             if (mouse_rotation_) {
                 mouse_dx_ += float(e.motion.xrel);
@@ -490,6 +525,15 @@ void Viewer::build_panel() {
         ImGui::Checkbox("One SIMD lane", &one_lane_);
         ImGui::SameLine();
         ImGui::Text("(%d lanes)", int(frame_renderer_->renderer().lanes()));
+        // Buffer views: a target of the passes or a terrain diagnostic in place of the frame.
+        static const std::string view_items = [] {
+            std::string items;
+            for (const std::string_view name : scene::buffer_view_names()) (items += name) += '\0';
+            return items;
+        }();
+        ImGui::Combo("View", &view_, view_items.c_str());
+        ImGui::TextUnformatted("Click the frame (or P under the mouse) for a pixel's history");
+        if (!pick_error_.empty()) ImGui::TextWrapped("%s", pick_error_.c_str());
     }
     if (ImGui::CollapsingHeader("Passes", ImGuiTreeNodeFlags_DefaultOpen)) {
         if (ImGui::BeginTable("passes", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
@@ -529,6 +573,53 @@ void Viewer::build_panel() {
     ImGui::End();
 }
 
+void Viewer::pick(int wx, int wy) {
+    int ww = 0, wh = 0;
+    SDL_GetWindowSize(window_.get(), &ww, &wh);
+    const int x = ww > 0 ? int(std::floor(double(wx) * settings_.width / ww)) : wx;
+    const int y = wh > 0 ? int(std::floor(double(wy) * settings_.height / wh)) : wy;
+    try {
+        history_ = scene::inspect_pixel(*frame_renderer_, rendered_, x, y);
+        pick_error_.clear();
+    } catch (const std::invalid_argument& e) {
+        pick_error_ = e.what();
+    }
+}
+
+void Viewer::push_click(int x, int y) const {
+    for (const bool down : {true, false}) {
+        SDL_Event e{};
+        e.type = down ? SDL_MOUSEBUTTONDOWN : SDL_MOUSEBUTTONUP;
+        e.button.windowID = SDL_GetWindowID(window_.get());
+        e.button.button = SDL_BUTTON_LEFT;
+        e.button.state = down ? SDL_PRESSED : SDL_RELEASED;
+        e.button.clicks = 1;
+        e.button.x = x;
+        e.button.y = y;
+        if (SDL_PushEvent(&e) < 0) throw std::runtime_error(std::string("--click: SDL_PushEvent failed: ") + SDL_GetError());
+    }
+}
+
+void Viewer::compose(const raster::Surface& back_buffer) {
+    if (view_ == 0 || view_image_.width < 1) {
+        std::copy(back_buffer.bytes().begin(), back_buffer.bytes().end(), composed_.bytes().begin());
+    } else {  // the view, scaled to the window (nearest texel)
+        const scene::Image8& v = view_image_;
+        for (int y = 0; y < composed_.height(); ++y) {
+            const int vy = int(std::int64_t(y) * v.height / composed_.height());
+            for (int x = 0; x < composed_.width(); ++x) {
+                const int vx = int(std::int64_t(x) * v.width / composed_.width());
+                const std::uint8_t* src = &v.pixels[(std::size_t(vy) * std::size_t(v.width) + std::size_t(vx)) * 4];
+                std::byte* dst = composed_.texel_address(x, y);
+                for (int c = 0; c < 4; ++c) dst[c] = std::byte(src[c]);
+            }
+        }
+    }
+    if (history_ && history_->width == composed_.width() && history_->height == composed_.height()) {
+        draw_marker(composed_, history_->x, history_->y);
+    }
+}
+
 void Viewer::save_screenshot(const std::string& file) {
     int w = 0, h = 0;
     if (SDL_GetRendererOutputSize(sdl_renderer_.get(), &w, &h) != 0) {
@@ -560,6 +651,10 @@ void Viewer::run() {
     auto previous = clock::now();
     for (int frame = 0; options_.frames == 0 || frame < options_.frames; ++frame) {
         if (script) script->before_frame(frame);
+        if (frame == 1 && !options_.click.empty()) {
+            const auto [x, y] = parse_click(options_.click);
+            push_click(x, y);
+        }
         SDL_Event event;
         while (SDL_PollEvent(&event)) {
             ImGui_ImplSDL2_ProcessEvent(&event);
@@ -592,7 +687,16 @@ void Viewer::run() {
         resize_to_output();
         // A frame is rendered when anything it depends on changed; a still camera with the snow
         // frozen shows the last one again (the GUI is still drawn anew over it).
-        reused_ = frame_ && !render_every_frame_ && rendered_ == settings_;
+        reused_ = frame_ && !render_every_frame_ && rendered_ == settings_ && rendered_view_ == view_;
+        if (!reused_ && view_ != 0) {
+            try {
+                view_image_ = scene::render_view(*frame_renderer_, settings_, scene::BufferView(view_));
+            } catch (const std::invalid_argument& e) {
+                pick_error_ = e.what();
+                view_ = 0;
+            }
+        }
+        rendered_view_ = view_;
         if (!reused_) {
             frame_ = &frame_renderer_->render(settings_, &stats_);
             rendered_ = settings_;
@@ -608,11 +712,12 @@ void Viewer::run() {
                                    std::to_string(composed_.width()) + " x " + std::to_string(composed_.height()) +
                                    " R8G8B8A8_UNORM window");
         }
-        std::copy(back_buffer.bytes().begin(), back_buffer.bytes().end(), composed_.bytes().begin());
+        compose(back_buffer);
 
         ImGui_ImplSDL2_NewFrame();
         ImGui::NewFrame();
         if (show_gui_) build_panel();
+        if (show_gui_ && history_) history_panel(*history_);
         ImGui::Render();
         if (show_gui_) {
             const auto gui_start = clock::now();
@@ -654,6 +759,7 @@ void Viewer::run() {
 void run_viewer(const ViewOptions& options) {
     // Refuse bad values before a window opens.
     if (!options.keys.empty()) (void)parse_key_script(options.keys);
+    if (!options.click.empty()) (void)parse_click(options.click);
     (void)options.frame.settings();
     if (!options.screenshot.empty()) {
         const std::filesystem::path dir = std::filesystem::path(options.screenshot).parent_path();
@@ -691,6 +797,8 @@ void add_view_command(CLI::App& app) {
                      "Scripted keys, KEYS:FRAMES steps, e.g. \"w:10,-:5,w+left:3\" (w a s d q e up down left right "
                      "space, '+' joins, '-' none)")
         ->check(non_empty("the --keys script"));
+    view->add_option("--click", options->click,
+                     "A scripted left click at window pixel X,Y after the first frame (picks that pixel's history)");
     view->add_flag("--print-pose", options->print_pose, "Print the final camera pose x,y,z,yaw,pitch to stdout");
     view->add_flag("--stats", options->stats, "Print mean frame, render and GUI times to stderr at exit");
     view->callback([options] { run_viewer(*options); });

@@ -11,6 +11,7 @@
 #include <span>
 #include <type_traits>
 
+#include "pipeline/capture.hpp"
 #include "pipeline/draw_state.hpp"
 #include "pipeline/lanes.hpp"
 #include "pipeline/stages.hpp"
@@ -25,11 +26,12 @@ namespace tessera::pipeline {
 
 /// Shades the primitives `indices` of `setup` inside `rect` (one tile) with the shader's pixel
 /// stage (depth only without one) and writes `targets`. Returns the pixels shaded (covered
-/// pixels that reached the pixel stage, or passed early depth without one).
-template <class Shader, class PixelIn>
+/// pixels that reached the pixel stage, or passed early depth without one). `capture`: the
+/// capture policy (pipeline/capture.hpp); NoCapture's empty hooks compile away.
+template <class Shader, class PixelIn, class Capture = NoCapture>
 std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const RenderTargets& targets,
                          const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
-                         const raster::Rect& rect) {
+                         const raster::Rect& rect, Capture capture = {}) {
     constexpr int stride = int(sizeof(PixelIn) / sizeof(float));
     constexpr int attribute_count = stride - 4;
     constexpr bool has_pixel = HasPixelStage<Shader, PixelIn>;
@@ -47,6 +49,7 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
         const raster::PrimitiveSetup& prim = primitives[index];
         const float* planes = setup.planes(prim);
         raster::rasterize(prim, rect, [&](const raster::QuadFragment& q) {
+            capture.quad(q.x, q.y, q.mask, prim.primitive_id, prim.front_face);
             // Lane by lane across the quad, so that the compiler can vectorise each plane.
             const auto eval = [&](int plane, int lane) {
                 const float* p = planes + plane * 3;
@@ -60,9 +63,10 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
             }
             const auto depth_passes = [&](int lane) {
                 const int x = q.x + (lane & 1), y = q.y + (lane >> 1);
-                if (!raster::compare(state.depth.func, depths[std::size_t(lane)], depth->load_depth(x, y))) {
-                    return false;
-                }
+                const float stored = depth->load_depth(x, y);
+                const bool passed = raster::compare(state.depth.func, depths[std::size_t(lane)], stored);
+                capture.depth_test(x, y, depths[std::size_t(lane)], stored, passed);
+                if (!passed) return false;
                 if (depth_writes) depth->store_depth(x, y, depths[std::size_t(lane)]);
                 return true;
             };
@@ -109,6 +113,7 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
                             return shader.pixel(quad[std::size_t(lane)]);
                         }
                     }();
+                    capture.shaded(q.x + (lane & 1), q.y + (lane >> 1), shader, quad, lane, result);
                     if constexpr (may_discard) {
                         if (!result) continue;
                         if (depth && !depth_passes(lane)) continue;
@@ -122,8 +127,10 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
                     for (int t = 0; t < detail::target_count<Out>::value; ++t) {
                         raster::Surface* target = targets.color[std::size_t(t)];
                         if (!target) continue;
+                        capture.blend(x, y, *target, t, state.blend.target(t), detail::target_colour(out, t));
                         raster::merge_pixel(*target, x, y, state.blend.target(t), detail::target_colour(out, t),
                                             state.blend.factor);
+                        capture.blended(x, y, *target);
                     }
                 }
             } else {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "pipeline/back_end.hpp"
+#include "pipeline/capture.hpp"
 #include "pipeline/draw_state.hpp"
 #include "pipeline/front_end.hpp"
 #include "pipeline/input_assembler.hpp"
@@ -88,6 +89,11 @@ public:
     /// The pixel stage's lanes (RendererOptions::lanes, 0 resolved to the native width).
     LaneWidth lanes() const { return lanes_; }
 
+    /// Pixel history: while `capture` is set (and enabled), each draw appends a DrawRecord to
+    /// it with every fragment at its pixel; the tile that holds the pixel runs on one lane with
+    /// the recording hooks, every other tile as without capture. Null stops capturing.
+    void set_capture(PixelCapture* capture) { capture_ = capture; }
+
     /// DrawIndexed (or Draw, with an empty IndexBuffer): assembles `args` of `indices` into
     /// `vertices` with the state's topology, runs the shader's stages and writes `targets`.
     /// Returns the draw's counts. A shader that does not fit the pipeline is rejected at compile
@@ -136,6 +142,7 @@ private:
 
     RendererOptions options_;
     LaneWidth lanes_;
+    PixelCapture* capture_ = nullptr;
     raster::ThreadPool pool_;
     Assembly assembly_;
     std::vector<std::byte> shaded_;
@@ -265,9 +272,19 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
 
     bins_.bin(primitives_, width, height, options_.tile_size);
     for (Worker& w : workers_) w.pixels_shaded = 0;
+    PixelCapture* capture = capture_ && capture_->enabled ? capture_ : nullptr;
+    if (capture) capture->draws.push_back({std::string(shader_name<Shader>()), targets, {}});
     pool_.parallel_for(std::size_t(bins_.tile_count()), [&](std::size_t tile, int worker) {
-        workers_[std::size_t(worker)].pixels_shaded += shade_tile_at<Shader, PixelIn>(
-            lanes_, shader, state, targets, primitives_, bins_.tile(int(tile)), bins_.tile_rect(int(tile)));
+        const raster::Rect rect = bins_.tile_rect(int(tile));
+        // One branch per tile: only the tile of the captured pixel takes the recording path.
+        if (capture && capture->x >= rect.left && capture->x < rect.right && capture->y >= rect.top &&
+            capture->y < rect.bottom) {
+            workers_[std::size_t(worker)].pixels_shaded += shade_tile<Shader, PixelIn, RecordingCapture>(
+                shader, state, targets, primitives_, bins_.tile(int(tile)), rect, RecordingCapture{capture});
+            return;
+        }
+        workers_[std::size_t(worker)].pixels_shaded +=
+            shade_tile_at<Shader, PixelIn>(lanes_, shader, state, targets, primitives_, bins_.tile(int(tile)), rect);
     });
     for (const Worker& w : workers_) stats.pixels_shaded += w.pixels_shaded;
 }

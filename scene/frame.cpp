@@ -11,6 +11,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "scene/lights.hpp"
+#include "scene/pixel_history.hpp"
 #include "scene/snowfield.hpp"
 #include "shaders_cpp/depth_blur_shader.hpp"
 #include "shaders_cpp/depth_shader.hpp"
@@ -46,10 +47,12 @@ pipeline::DrawStats draw_mesh(pipeline::Renderer& renderer, const Shader& shader
 /// Times one pass and appends its stats; `body` returns the pass's PassStats (without the name
 /// and time).
 template <class Body>
-void run_pass(FrameStats* stats, const char* name, Body&& body) {
+void run_pass(FrameStats* stats, FrameCapture* capture, const char* name, Body&& body) {
+    if (capture) capture->begin_pass(name);
     const Clock::time_point start = Clock::now();
     PassStats pass = body();
     const std::chrono::duration<double, std::milli> elapsed = Clock::now() - start;
+    if (capture) capture->end_pass();
     if (stats) {
         pass.name = name;  // short names: within std::string's small buffer, no allocation
         pass.milliseconds = elapsed.count();
@@ -369,6 +372,7 @@ const raster::Surface& FrameRenderer::render(const FrameSettings& settings, Fram
     update_snow(settings.time);
     const States states(pipeline::full_viewport(settings.width, settings.height));
     if (stats) stats->passes.clear();
+    renderer_.set_capture(capture_ ? &capture_->pixel : nullptr);
 
     if (settings.shadows) shadow_pass(shaders, stats);
     if (settings.depth_of_field) depth_pass(shaders, states, stats);
@@ -378,12 +382,18 @@ const raster::Surface& FrameRenderer::render(const FrameSettings& settings, Fram
         vertical_blur_pass(shaders, states, stats);
     }
     back_buffer_pass(shaders, states, settings.depth_of_field, stats);
+    renderer_.set_capture(nullptr);
     return back_buffer_;
+}
+
+shaders::TessellationQuadShader FrameRenderer::terrain_shader(const FrameSettings& settings) const {
+    settings.validate();
+    return shaders_for(settings).terrain;
 }
 
 /// 1. Shadow: light 0's depth of the terrain and the objects, no pixel stage.
 void FrameRenderer::shadow_pass(const Shaders& shaders, FrameStats* stats) {
-    run_pass(stats, "shadow", [&] {
+    run_pass(stats, capture_, "shadow", [&] {
         shadow_map_.clear(glm::vec4(1.0f));
         pipeline::RenderTargets targets;
         targets.depth = &shadow_map_;
@@ -423,7 +433,7 @@ PassStats FrameRenderer::draw_view(const Terrain& terrain, const Sphere& sphere,
 /// 2. Depth: z / w of everything the camera sees, for the blur's mask. Wireframe is the scene
 /// pass's alone, so that the mask does not change with it.
 void FrameRenderer::depth_pass(const Shaders& shaders, const States& states, FrameStats* stats) {
-    run_pass(stats, "depth", [&] {
+    run_pass(stats, capture_, "depth", [&] {
         return draw_view(shaders.terrain_depth, shaders.sphere_depth, shaders.cube_depth, shaders.snow_depth, states,
                          depth_texture_, glm::vec4(1.0f), false);
     });
@@ -431,7 +441,7 @@ void FrameRenderer::depth_pass(const Shaders& shaders, const States& states, Fra
 
 /// 3. Scene: the lit, shadowed frame into the scene texture.
 void FrameRenderer::scene_pass(const Shaders& shaders, const States& states, bool wireframe, FrameStats* stats) {
-    run_pass(stats, "scene", [&] {
+    run_pass(stats, capture_, "scene", [&] {
         return draw_view(shaders.terrain, shaders.sphere, shaders.cube, shaders.snow, states, scene_texture_,
                          clear_colour, wireframe);
     });
@@ -451,7 +461,7 @@ void FrameRenderer::horizontal_blur_pass(const Shaders& shaders, const States& s
     shaders::HorizontalBlurShader shader = shaders.horizontal;
     shader.texture = scene_texture_;
     shader.depth_map = depth_texture_;
-    run_pass(stats, "horizontal blur", [&] { return draw_full_screen(shader, states, blur_h_); });
+    run_pass(stats, capture_, "horizontal blur", [&] { return draw_full_screen(shader, states, blur_h_); });
 }
 
 /// 5. The blur along y, of the horizontal blur's result.
@@ -459,7 +469,7 @@ void FrameRenderer::vertical_blur_pass(const Shaders& shaders, const States& sta
     shaders::VerticalBlurShader shader = shaders.vertical;
     shader.texture = blur_h_;
     shader.depth_map = depth_texture_;
-    run_pass(stats, "vertical blur", [&] { return draw_full_screen(shader, states, blur_v_); });
+    run_pass(stats, capture_, "vertical blur", [&] { return draw_full_screen(shader, states, blur_v_); });
 }
 
 /// 6. The result (blurred, or the scene texture without depth of field) into the back buffer.
@@ -467,7 +477,7 @@ void FrameRenderer::back_buffer_pass(const Shaders& shaders, const States& state
                                      FrameStats* stats) {
     shaders::TextureShader shader = shaders.present;
     shader.texture = depth_of_field ? blur_v_ : scene_texture_;
-    run_pass(stats, "back buffer", [&] {
+    run_pass(stats, capture_, "back buffer", [&] {
         back_buffer_.clear(clear_colour);
         return draw_full_screen(shader, states, back_buffer_);
     });

@@ -40,6 +40,8 @@
 /// (FrameRenderer), which `tessera render` and `tessera view` draw.
 namespace tessera::scene {
 
+struct FrameCapture;
+
 /// Which light the terrain's pixel stage uses.
 enum class TerrainLight : std::uint8_t {
     Directional,  ///< light 0, with its shadow map (the canonical frame)
@@ -112,11 +114,22 @@ public:
     /// The renderer every pass of the frame draws with (the shadow map included).
     pipeline::Renderer& renderer() { return renderer_; }
 
+    /// Pixel history: while set, render() records every pass's fragments at the capture's pixel
+    /// (scene/pixel_history.hpp); null stops it.
+    void set_capture(FrameCapture* capture) { capture_ = capture; }
+    /// The scene pass's terrain shader for these settings (validated), with its constants.
+    shaders::TessellationQuadShader terrain_shader(const FrameSettings& settings) const;
+    /// The terrain's patches, as every pass draws them.
+    const Mesh& terrain_mesh() const { return terrain_; }
+
     // The intermediate targets of the last frame, for tests and debugging views.
     const raster::Surface& shadow_map() const { return shadow_map_; }        ///< D32, 2048 x 2048
     const raster::Surface& depth_texture() const { return depth_texture_; }  ///< R32F z / w, pass 2
     const raster::Surface& scene_texture() const { return scene_texture_; }  ///< RGBA32F, pass 3
     const raster::Surface& back_buffer() const { return back_buffer_; }      ///< R8G8B8A8_UNORM, pass 6
+    const raster::Surface& depth_buffer() const { return depth_buffer_; }    ///< D32, passes 2 and 3
+    const raster::Surface& horizontal_blur() const { return blur_h_; }      ///< RGBA32F, pass 4
+    const raster::Surface& vertical_blur() const { return blur_v_; }        ///< RGBA32F, pass 5
 
     /// The snow points a frame at `time` draws (recomputed in place when the time changes;
     /// equal to snow_mesh(time).vertices). Throws std::invalid_argument for a non-finite time.
@@ -151,6 +164,7 @@ private:
     PassStats draw_full_screen(const Shader& shader, const States& states, raster::Surface& target);
 
     pipeline::Renderer renderer_;
+    FrameCapture* capture_ = nullptr;
     pipeline::Texture2D heightmap_, normal_map_, terrain_texture_, snowflake_, white_;
     Mesh terrain_, sphere_, cube_, quad_;
     glm::vec3 sphere_centre_{0.0f}, cube_centre_{0.0f};

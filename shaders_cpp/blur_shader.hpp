@@ -60,6 +60,7 @@ struct BlurShader {
         pipeline::Vec2<F> tex[blur_taps];  ///< taps at offsets -4 .. +4 texels; tex[4] is the texel itself
     };
     using PixelIn = PixelInT<float>;  ///< one lane
+    TESSERA_MEMBERS(PixelIn, position, tex)  // the names, for pixel history
 
     MatrixBuffer matrices;            ///< "Passed in: World, view and projection matrices"
     ScreenSizeBuffer screen;          ///< "Screen width" (or height): the texel size

@@ -21,6 +21,7 @@ struct DepthBlurShader {
         glm::vec4 position;        ///< SV_Position
         glm::vec4 depth_position;  ///< the clip position again: SV_Position arrives in pixels
     };
+    TESSERA_MEMBERS(PixelIn, position, depth_position)  // the names, for pixel history
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
 

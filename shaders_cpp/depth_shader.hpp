@@ -25,6 +25,7 @@ struct DepthShader : TerrainTessellation {
         glm::vec4 position;        ///< SV_Position
         glm::vec4 depth_position;  ///< the clip-space position again, interpolated for z / w
     };
+    TESSERA_MEMBERS(PixelIn, position, depth_position)  // the names, for pixel history
 
     // Vertex shader: "Alters nothing" (TerrainTessellation::vertex).
     // Hull shader: "Same as TessellationQuadShader" (TerrainTessellation::hull, patch_constants).

@@ -68,6 +68,7 @@ struct GeometryShader {
         glm::vec2 tex;             ///< TEXCOORD0, (0, 0) .. (1, 1) across the billboard
         glm::vec4 depth_position;  ///< for GeometryDepthShader's z / w
     };
+    TESSERA_MEMBERS(PixelIn, position, tex, depth_position)  // the names, for pixel history
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
     CameraBuffer camera;    ///< "Camera position"

@@ -64,6 +64,7 @@ struct LightShader {
         glm::vec3 world_position;  ///< for the point light's direction and distance
         glm::vec3 view_direction;  ///< camera - world position, not normalised
     };
+    TESSERA_MEMBERS(PixelIn, position, tex, normal, world_position, view_direction)  // the names, for pixel history
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
     CameraBuffer camera;    ///< "Camera position"

@@ -17,6 +17,7 @@
 #include <glm/vec4.hpp>
 
 #include "pipeline/hlsl.hpp"
+#include "pipeline/members.hpp"
 #include "pipeline/sampler.hpp"
 #include "pipeline/texture.hpp"
 

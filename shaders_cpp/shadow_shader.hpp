@@ -50,6 +50,7 @@ struct ShadowShader {
         glm::vec4 light_view_position;  ///< light 0's clip space
         glm::vec3 light_pos;            ///< light position - world position
     };
+    TESSERA_MEMBERS(PixelIn, position, tex, normal, light_view_position, light_pos)  // the names, for pixel history
 
     MatrixBuffer matrices;             ///< "World, view and projection matrices"
     LightMatrixBuffer light_matrices;  ///< "Light view and projection matrices"

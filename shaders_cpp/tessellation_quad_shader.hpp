@@ -135,6 +135,7 @@ struct TessellationQuadShader : TerrainTessellation {
         glm::vec3 position3D;           ///< world space, for the point light
         glm::vec4 light_view_position;  ///< light 0's clip space, for the shadow map
     };
+    TESSERA_MEMBERS(PixelIn, position, tex, normal, tangent, binormal, position3D, light_view_position)  // the names, for pixel history
 
     // Constants (matrices, tessellation, heightmap: in TerrainTessellation).
     LightBuffer light;                 ///< the pixel shader's light buffer
@@ -171,9 +172,36 @@ struct TessellationQuadShader : TerrainTessellation {
         out.RestartStrip();
     }
 
+    /// The pixel stage's intermediate values, which pixel history and the buffer views show.
+    struct Terms {
+        glm::vec4 texture_colour;  ///< the repeated colour texture
+        glm::vec3 normal;          ///< the normal-mapped shading normal, unit
+        glm::vec3 to_light;        ///< unit, towards the light (0 for a point light at the pixel)
+        float n_dot_l;             ///< the intensity, saturate(dot(normal, to_light))
+        float attenuation;         ///< a point light's by distance and range, else 1
+        float shadow;              ///< light 0's shadow factor: 1 lit, 0 in shadow
+    };
+    TESSERA_MEMBERS(Terms, texture_colour, normal, to_light, n_dot_l, attenuation, shadow)  // the names, for pixel history
+
     /// The pixel shader: the normal-mapped normal lit by the light (shadowed by light 0's map),
     /// times the repeated colour texture; alpha is the texture's.
     glm::vec4 pixel(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
+        const Terms t = terms(in, quad);
+        // "Sets the colour to the ambient light value."
+        glm::vec3 colour = light.ambient_colour;
+        // "If light intensity is greater than zero, the diffuse colour multiplied by the light
+        // intensity and adds it to the colour of the pixel, then clamps this between 0 and 1":
+        // only as far as light 0's shadow map says the pixel is lit (docs/scene.md).
+        if (t.n_dot_l > 0.0f) {
+            colour = pipeline::hlsl::saturate(colour + light.diffuse_colour * (t.n_dot_l * t.shadow * t.attenuation));
+        }
+        // "Multiplies to colour by the texture colour."
+        return glm::vec4(colour * glm::vec3(t.texture_colour), t.texture_colour.w);
+    }
+
+    /// The pixel shader's steps up to the lighting sum: the textures, the normal, the light's
+    /// direction, intensity and attenuation, and the shadow test.
+    Terms terms(const PixelIn& in, const pipeline::PixelContext<PixelIn>& quad) const {
         using namespace pipeline::hlsl;
         const glm::vec2 ddx_tex = quad.ddx(&PixelIn::tex);
         const glm::vec2 ddy_tex = quad.ddy(&PixelIn::tex);
@@ -190,8 +218,6 @@ struct TessellationQuadShader : TerrainTessellation {
         glm::vec3 normal = bump.x * in.tangent + bump.y * in.normal + bump.z * in.binormal;
         const float n2 = dot(normal, normal);
         normal = n2 > 0.0f ? normal * rsqrt(n2) : in.normal;
-        // "Sets the colour to the ambient light value."
-        glm::vec3 colour = light.ambient_colour;
         // "Checks if the light direction is set to (0,0,0) (meaning that it is a point light).
         // If it is, sets the light direction as the negative of the pixel position minus the
         // light position. If it is not, takes the negative of the light's direction."
@@ -208,15 +234,7 @@ struct TessellationQuadShader : TerrainTessellation {
         }
         // "Finds the intensity of the light": saturate(dot(normal, light direction)), or zero.
         const float intensity = max(saturate(dot(normal, to_light)), 0.0f);
-        // "If light intensity is greater than zero, the diffuse colour multiplied by the light
-        // intensity and adds it to the colour of the pixel, then clamps this between 0 and 1":
-        // only as far as light 0's shadow map says the pixel is lit (docs/scene.md).
-        if (intensity > 0.0f) {
-            const float lit = shadow.lit(in.light_view_position);
-            colour = saturate(colour + light.diffuse_colour * (intensity * lit * attenuation));
-        }
-        // "Multiplies to colour by the texture colour."
-        return glm::vec4(colour * glm::vec3(texture_colour), texture_colour.w);
+        return {texture_colour, normal, to_light, intensity, attenuation, shadow.lit(in.light_view_position)};
     }
 
     /// Throws std::invalid_argument naming the bad value (see TerrainTessellation::validate,

@@ -30,6 +30,7 @@ struct TextureShader {
         pipeline::Vec3<F> normal;    ///< world space (the seed passes it on; the pixel stage does not read it)
     };
     using PixelIn = PixelInT<float>;  ///< one lane
+    TESSERA_MEMBERS(PixelIn, position, tex, normal)  // the names, for pixel history
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
     pipeline::TextureView texture;  ///< the render texture shown: the blurred or the plain scene

@@ -396,3 +396,33 @@ TEST_CASE("tessera view rejects bad options before it looks for a display", "[vi
         CHECK(r.output.find("needs a display") == std::string::npos);
     }
 }
+
+TEST_CASE("tessera view: a scripted click picks a pixel, marks it and opens its history panel", "[viewer][xvfb]") {
+    const auto dir = test::temp_dir("viewer-pick");
+    const auto picked = dir / "picked.png", plain = dir / "plain.png";
+    const std::string common = "view --frames 4 --freeze-time --no-shadows --no-dof --width 640 --height 360 ";
+    // Far right of the window, clear of the main panel at the top left.
+    const auto r = run_under_xvfb(common + "--click 600,300 --screenshot '" + picked.string() + "'");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const auto p = run_under_xvfb(common + "--screenshot '" + plain.string() + "'");
+    INFO(p.output);
+    REQUIRE(p.exit_code == 0);
+    const scene::Image8 a = scene::load_png(picked, 3), b = scene::load_png(plain, 3);
+    const auto rgb = [](const scene::Image8& image, int x, int y) {
+        const std::size_t i = (std::size_t(y) * std::size_t(image.width) + std::size_t(x)) * 3;
+        return glm::ivec3(image.pixels[i], image.pixels[i + 1], image.pixels[i + 2]);
+    };
+    // The marker: yellow arms 3 .. 9 pixels from the pixel, the pixel itself untouched.
+    for (const glm::ivec2 d : {glm::ivec2(5, 0), glm::ivec2(-5, 0), glm::ivec2(0, 5), glm::ivec2(0, -5)}) {
+        CHECK(rgb(a, 600 + d.x, 300 + d.y) == glm::ivec3(255, 220, 0));
+    }
+    CHECK(rgb(a, 600, 300) == rgb(b, 600, 300));
+    // The history panel: a window at the top right that the run without a click does not have.
+    int changed = 0;
+    for (int y = 20; y < 200; ++y)
+        for (int x = 220; x < 620; ++x) changed += rgb(a, x, y) != rgb(b, x, y) ? 1 : 0;
+    CHECK(changed > 400 * 180 * 9 / 10);
+    // Nothing else moved: the left of the window below the main panel's reach is the same.
+    CHECK(rgb(a, 5, 355) == rgb(b, 5, 355));
+}
