@@ -60,13 +60,16 @@ struct FragmentRecord {
 struct DrawRecord {
     std::string shader;                   ///< its name (pipeline::shader_name)
     RenderTargets targets;                ///< what the draw had bound
-    std::vector<FragmentRecord> fragments;
+    std::vector<FragmentRecord> fragments;  ///< at the pixel, in the order met
 };
 
 /// Where the capture is asked for and what it found: set one on a Renderer with set_capture(),
 /// draw, and read `draws`.
 struct PixelCapture {
-    int x = 0, y = 0;               ///< the pixel, in the targets of the draws
+    ///@{
+    /// The pixel, in the targets of the draws.
+    int x = 0, y = 0;
+    ///@}
     bool enabled = true;            ///< false: draws are not captured (and not listed)
     std::vector<DrawRecord> draws;  ///< every draw made while enabled
 };
@@ -93,12 +96,15 @@ std::vector<NamedValue> named_values(const T& value) {
 /// The back end's capture policy for a draw that is not captured: every hook is empty.
 struct NoCapture {
     static constexpr bool active = false;  ///< whether the hooks record
+    /// The hooks of RecordingCapture, doing nothing.
+    ///@{
     void quad(int, int, unsigned, std::uint32_t, bool) {}
     void depth_test(int, int, float, float, bool) {}
     template <class Shader, class PixelIn, class Result>
     void shaded(int, int, const Shader&, const std::array<PixelIn, 4>&, int, const Result&) {}
     void blend(int, int, const raster::Surface&, int, const raster::TargetBlend&, const glm::vec4&) {}
     void blended(int, int, const raster::Surface&) {}
+    ///@}
 };
 
 /// The capture policy of the tile that holds the pixel: records into the capture's last draw.
@@ -106,7 +112,9 @@ struct RecordingCapture {
     static constexpr bool active = true;  ///< whether the hooks record
     PixelCapture* capture;                ///< whose last DrawRecord receives the fragments
 
+    /// Whether (x, y) is the captured pixel.
     bool at(int x, int y) const { return x == capture->x && y == capture->y; }
+    /// The fragment being recorded: the last draw's last.
     FragmentRecord& current() { return capture->draws.back().fragments.back(); }
 
     /// A quad of a primitive at (qx, qy) with coverage `mask` (bit = lane: 0 top-left ..).
@@ -120,6 +128,7 @@ struct RecordingCapture {
         f.depth_passed = true;
         capture->draws.back().fragments.push_back(std::move(f));
     }
+    /// The depth test at (x, y): incoming z, the stored value, the result.
     void depth_test(int x, int y, float z, float stored, bool passed) {
         if (!at(x, y)) return;
         FragmentRecord& f = current();
@@ -128,6 +137,8 @@ struct RecordingCapture {
         f.depth_before = stored;
         f.depth_passed = passed;
     }
+    /// The pixel stage ran at (x, y), lane `lane` of `quad`, and returned `result`: records its
+    /// input, its intermediate values (a shader's `terms`) and its output.
     template <class Shader, class PixelIn, class Result>
     void shaded(int x, int y, const Shader& shader, const std::array<PixelIn, 4>& quad, int lane, const Result& result) {
         if (!at(x, y)) return;
@@ -153,6 +164,7 @@ struct RecordingCapture {
             colours(result);
         }
     }
+    /// Before the output merger writes target t at (x, y): its state, the source, the destination.
     void blend(int x, int y, const raster::Surface& target, int t, const raster::TargetBlend& state,
                const glm::vec4& source) {
         if (!at(x, y)) return;
@@ -163,6 +175,7 @@ struct RecordingCapture {
         b.destination = target.load(x, y);
         current().blends.push_back(b);
     }
+    /// After it: the result.
     void blended(int x, int y, const raster::Surface& target) {
         if (at(x, y)) current().blends.back().result = target.load(x, y);
     }

@@ -22,11 +22,20 @@ struct FrameCapture {
     /// One pass of the frame: its name, the pixel it was captured at and its draws.
     struct Pass {
         std::string name;           ///< "shadow", "depth", "scene", ...
-        int x = 0, y = 0;           ///< the pixel in the pass's targets
+        ///@{
+        /// The pixel in the pass's targets.
+        int x = 0, y = 0;
+        ///@}
         bool captured = false;      ///< false: the pass ran without capture
-        std::size_t first = 0, end = 0;  ///< its draws: pixel.draws[first .. end)
+        ///@{
+        /// Its draws: pixel.draws[first .. end).
+        std::size_t first = 0, end = 0;
+        ///@}
     };
-    int x = 0, y = 0;                       ///< the frame's pixel
+    ///@{
+    /// The frame's pixel.
+    int x = 0, y = 0;
+    ///@}
     std::optional<glm::ivec2> shadow_texel; ///< where the shadow pass is captured; nullopt: not captured
     bool frame_passes = true;               ///< whether the passes other than "shadow" are captured
     pipeline::PixelCapture pixel;           ///< what the renderer records
@@ -51,7 +60,10 @@ struct TerrainPatch {
 /// A texel a pass read for a fragment.
 struct TexelRead {
     std::string texture;  ///< the target it belongs to ("scene texture", "shadow map", ...)
-    int x = 0, y = 0;     ///< texel coordinates (mip 0)
+    ///@{
+    /// Texel coordinates (mip 0).
+    int x = 0, y = 0;
+    ///@}
     glm::vec4 value{0.0f};  ///< as the texture stores it
 };
 
@@ -79,17 +91,26 @@ struct TargetValue {
 /// One pass of the history.
 struct HistoryPass {
     std::string name;            ///< the pass
-    int x = 0, y = 0;            ///< the pixel in its targets (the shadow pass: the shadow-map texel)
+    ///@{
+    /// The pixel in its targets (the shadow pass: the shadow-map texel).
+    int x = 0, y = 0;
+    ///@}
     bool captured = false;       ///< false: not captured (the shadow pass when no fragment looked it up)
-    std::vector<HistoryDraw> draws;
+    std::vector<HistoryDraw> draws;    ///< the pass's draws, in order
     std::vector<TargetValue> targets;  ///< after the pass
 };
 
 /// The history of one pixel of a frame.
 struct PixelHistory {
-    int x = 0, y = 0;            ///< the pixel
-    int width = 0, height = 0;   ///< the frame's size
-    std::vector<HistoryPass> passes;
+    ///@{
+    /// The pixel.
+    int x = 0, y = 0;
+    ///@}
+    ///@{
+    /// The frame's size.
+    int width = 0, height = 0;
+    ///@}
+    std::vector<HistoryPass> passes;  ///< the frame's passes, in order
     glm::vec4 final_value{0.0f};  ///< the back buffer's bytes at the pixel, 0 .. 255 (what the PNG holds)
 };
 

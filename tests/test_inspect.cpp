@@ -239,14 +239,15 @@ TEST_CASE("tessera inspect: JSON that follows the README's schema, whose final v
             }
         }
     }
-    CHECK(fragments > 6);
+    CHECK(fragments >= 6);  // at least one in each pass
 
     // The last pass's final value is the PNG's pixel.
-    const scene::Image8 image = scene::load_png(png, 4);
+    const scene::Image8 image = scene::load_png(png, 3);
     const std::size_t i = (std::size_t(y) * std::size_t(image.width) + std::size_t(x)) * std::size_t(image.channels);
     const json& final_value = j.at("final");
     REQUIRE(final_value.size() == 4);
-    for (int c = 0; c < image.channels; ++c) CHECK(final_value[std::size_t(c)] == int(image.pixels[i + std::size_t(c)]));
+    CHECK(final_value[3] == 255);
+    for (int c = 0; c < 3; ++c) CHECK(final_value[std::size_t(c)] == int(image.pixels[i + std::size_t(c)]));
     // And the back buffer's value after the last pass, in 0 .. 1, is the same bytes.
     const json& back = j.at("passes").back().at("targets").at(0);
     CHECK(back.at("name") == "back buffer");
