@@ -23,6 +23,7 @@ struct DepthBlurShader {
         pipeline::Vec4<F> depth_position;  ///< the clip position again: SV_Position arrives in pixels
     };
     using PixelIn = PixelInT<float>;  ///< one lane
+    TESSERA_MEMBERS(PixelIn, position, depth_position)  // the names, for pixel history
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
 

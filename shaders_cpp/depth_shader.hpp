@@ -27,6 +27,7 @@ struct DepthShader : TerrainTessellation {
         pipeline::Vec4<F> depth_position;  ///< the clip-space position again, interpolated for z / w
     };
     using PixelIn = PixelInT<float>;  ///< one lane
+    TESSERA_MEMBERS(PixelIn, position, depth_position)  // the names, for pixel history
 
     // Vertex shader: "Alters nothing" (TerrainTessellation::vertex).
     // Hull shader: "Same as TessellationQuadShader" (TerrainTessellation::hull, patch_constants).

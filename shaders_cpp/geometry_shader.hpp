@@ -70,6 +70,7 @@ struct GeometryShader {
         pipeline::Vec4<F> depth_position;  ///< for GeometryDepthShader's z / w
     };
     using PixelIn = PixelInT<float>;  ///< one lane
+    TESSERA_MEMBERS(PixelIn, position, tex, depth_position)  // the names, for pixel history
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
     CameraBuffer camera;    ///< "Camera position"

@@ -66,6 +66,7 @@ struct LightShader {
         pipeline::Vec3<F> view_direction;  ///< camera - world position, not normalised
     };
     using PixelIn = PixelInT<float>;  ///< one lane
+    TESSERA_MEMBERS(PixelIn, position, tex, normal, world_position, view_direction)  // the names, for pixel history
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
     CameraBuffer camera;    ///< "Camera position"

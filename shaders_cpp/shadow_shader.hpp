@@ -52,6 +52,7 @@ struct ShadowShader {
         pipeline::Vec3<F> light_pos;            ///< light position - world position
     };
     using PixelIn = PixelInT<float>;  ///< one lane
+    TESSERA_MEMBERS(PixelIn, position, tex, normal, light_view_position, light_pos)  // the names, for pixel history
 
     MatrixBuffer matrices;             ///< "World, view and projection matrices"
     LightMatrixBuffer light_matrices;  ///< "Light view and projection matrices"

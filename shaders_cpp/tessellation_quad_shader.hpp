@@ -138,6 +138,7 @@ struct TessellationQuadShader : TerrainTessellation {
         pipeline::Vec4<F> light_view_position;  ///< light 0's clip space, for the shadow map
     };
     using PixelIn = PixelInT<float>;  ///< one lane
+    TESSERA_MEMBERS(PixelIn, position, tex, normal, tangent, binormal, position3D, light_view_position)  // the names, for pixel history
 
     // Constants (matrices, tessellation, heightmap: in TerrainTessellation).
     LightBuffer light;                 ///< the pixel shader's light buffer
@@ -174,10 +175,45 @@ struct TessellationQuadShader : TerrainTessellation {
         out.RestartStrip();
     }
 
+    /// The pixel stage's intermediate values, which pixel history and the buffer views show,
+    /// over the lane type F.
+    template <class F>
+    struct TermsT {
+        pipeline::Vec4<F> texture_colour;  ///< the repeated colour texture
+        pipeline::Vec3<F> normal;          ///< the normal-mapped shading normal, unit
+        pipeline::Vec3<F> to_light;        ///< unit, towards the light (0 for a point light at the pixel)
+        F n_dot_l;                         ///< the intensity, saturate(dot(normal, to_light))
+        F attenuation;                     ///< a point light's by distance and range, else 1
+        F shadow;                          ///< light 0's shadow factor: 1 lit, 0 in shadow
+    };
+    using Terms = TermsT<float>;  ///< one lane
+    TESSERA_MEMBERS(Terms, texture_colour, normal, to_light, n_dot_l, attenuation, shadow)  // the names, for pixel history
+
     /// The pixel shader: the normal-mapped normal lit by the light (shadowed by light 0's map),
     /// times the repeated colour texture; alpha is the texture's.
     template <class F>
     pipeline::Vec4<F> pixel(const PixelInT<F>& in, const pipeline::PixelContext<PixelInT<F>>& quad) const {
+        using Vec3 = pipeline::Vec3<F>;
+        const TermsT<F> t = terms(in, quad);
+        // "Sets the colour to the ambient light value."
+        Vec3 colour(light.ambient_colour);
+        // "If light intensity is greater than zero, the diffuse colour multiplied by the light
+        // intensity and adds it to the colour of the pixel, then clamps this between 0 and 1":
+        // only as far as light 0's shadow map says the pixel is lit (docs/scene.md).
+        const pipeline::Mask<F> lit_by_light = t.n_dot_l > 0.0f;
+        if (any(lit_by_light)) {
+            const Vec3 lit = Vec3(colour + light.diffuse_colour * (t.n_dot_l * t.shadow * t.attenuation));
+            colour = select(lit_by_light, pipeline::saturate(lit), colour);
+        }
+        // "Multiplies to colour by the texture colour."
+        const Vec3 shaded = colour * xyz(t.texture_colour);
+        return pipeline::Vec4<F>(shaded.x, shaded.y, shaded.z, t.texture_colour.w);
+    }
+
+    /// The pixel shader's steps up to the lighting sum: the textures, the normal, the light's
+    /// direction, intensity and attenuation, and the shadow test.
+    template <class F>
+    TermsT<F> terms(const PixelInT<F>& in, const pipeline::PixelContext<PixelInT<F>>& quad) const {
         using namespace pipeline::hlsl;
         using Vec2 = pipeline::Vec2<F>;
         using Vec3 = pipeline::Vec3<F>;
@@ -197,8 +233,6 @@ struct TessellationQuadShader : TerrainTessellation {
         Vec3 normal = bump.x * in.tangent + bump.y * in.normal + bump.z * in.binormal;
         const F n2 = dot(normal, normal);
         normal = select(n2 > 0.0f, Vec3(normal * rsqrt(n2)), in.normal);
-        // "Sets the colour to the ambient light value."
-        Vec3 colour(light.ambient_colour);
         // "Checks if the light direction is set to (0,0,0) (meaning that it is a point light).
         // If it is, sets the light direction as the negative of the pixel position minus the
         // light position. If it is not, takes the negative of the light's direction."
@@ -215,18 +249,7 @@ struct TessellationQuadShader : TerrainTessellation {
         }
         // "Finds the intensity of the light": saturate(dot(normal, light direction)), or zero.
         const F intensity = max(saturate(dot(normal, to_light)), F(0.0f));
-        // "If light intensity is greater than zero, the diffuse colour multiplied by the light
-        // intensity and adds it to the colour of the pixel, then clamps this between 0 and 1":
-        // only as far as light 0's shadow map says the pixel is lit (docs/scene.md).
-        const pipeline::Mask<F> lit_by_light = intensity > 0.0f;
-        if (any(lit_by_light)) {
-            const F lit = shadow.lit(in.light_view_position, lit_by_light);
-            colour = select(lit_by_light, saturate(Vec3(colour + light.diffuse_colour * (intensity * lit * attenuation))),
-                            colour);
-        }
-        // "Multiplies to colour by the texture colour."
-        const Vec3 shaded = colour * xyz(texture_colour);
-        return Vec4(shaded.x, shaded.y, shaded.z, texture_colour.w);
+        return {texture_colour, normal, to_light, intensity, attenuation, shadow.lit(in.light_view_position)};
     }
 
     /// Throws std::invalid_argument naming the bad value (see TerrainTessellation::validate,
