@@ -193,6 +193,7 @@ struct TessellationQuadShader : TerrainTessellation {
     /// times the repeated colour texture; alpha is the texture's.
     template <class F>
     pipeline::Vec4<F> pixel(const PixelInT<F>& in, const pipeline::PixelContext<PixelInT<F>>& quad) const {
+        using namespace pipeline::hlsl;
         using Vec3 = pipeline::Vec3<F>;
         const TermsT<F> t = terms(in, quad);
         // "Sets the colour to the ambient light value."
@@ -203,7 +204,7 @@ struct TessellationQuadShader : TerrainTessellation {
         const pipeline::Mask<F> lit_by_light = t.n_dot_l > 0.0f;
         if (any(lit_by_light)) {
             const Vec3 lit = Vec3(colour + light.diffuse_colour * (t.n_dot_l * t.shadow * t.attenuation));
-            colour = select(lit_by_light, pipeline::saturate(lit), colour);
+            colour = select(lit_by_light, saturate(lit), colour);
         }
         // "Multiplies to colour by the texture colour."
         const Vec3 shaded = colour * xyz(t.texture_colour);
