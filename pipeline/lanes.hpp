@@ -325,16 +325,15 @@ inline LaneVec<K, F> operator-(const LaneVec<K, F>& v) {
     return r;
 }
 
-/// The first three components (HLSL's .xyz).
-///@{
 inline namespace hlsl {
-inline glm::vec3 xyz(const glm::vec4& v) { return glm::vec3(v); }  ///< HLSL v.xyz
+/// The first three components (HLSL's v.xyz), one lane.
+inline glm::vec3 xyz(const glm::vec4& v) { return glm::vec3(v); }
 }  // namespace hlsl
+/// The first three components (HLSL's v.xyz) of lane vectors.
 template <class F>
 inline LaneVec<3, F> xyz(const LaneVec<4, F>& v) {
     return {v.x, v.y, v.z};
 }
-///@}
 
 /// a where m, else b, component by component.
 template <int K, int N>
@@ -380,8 +379,9 @@ inline thread_local unsigned live_lanes = ~0u;
 /// Sets live_lanes for a scope.
 class ScopedLiveLanes {
 public:
+    /// live_lanes = mask until the destructor restores the value before.
     explicit ScopedLiveLanes(unsigned mask) : previous_(live_lanes) { live_lanes = mask; }
-    ~ScopedLiveLanes() { live_lanes = previous_; }
+    ~ScopedLiveLanes() { live_lanes = previous_; }  ///< restores live_lanes
     ScopedLiveLanes(const ScopedLiveLanes&) = delete;
     ScopedLiveLanes& operator=(const ScopedLiveLanes&) = delete;
 
