@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <new>
 #include <span>
 #include <type_traits>
 
@@ -26,47 +27,84 @@ namespace tessera::pipeline {
 
 namespace detail {
 
-/// The depth test of the covered lanes `mask` of the quad at (x, y), even (lane i at x + (i & 1),
-/// y + (i >> 1)), against `target`: D3D11's `depth OP stored` with `depth` clamped to
-/// [min_depth, max_depth]. Returns the lanes that pass; with `write`, stores their depths (only
-/// theirs: a quad's other lanes may lie outside the tile, another thread's). Four lanes at once,
-/// the same bits as raster::compare lane by lane.
-inline unsigned depth_test_quad(raster::Surface& target, raster::Comparison func, bool write, float min_depth,
-                                float max_depth, int x, int y, Lanes<4> z, unsigned mask) {
-    const Lanes<4> d = select(z < min_depth, Lanes<4>(min_depth), select(z > max_depth, Lanes<4>(max_depth), z));
-    float stored[4];
-    float* rows[2] = {nullptr, nullptr};
-    if (x + 1 < target.width() && y + 1 < target.height()) {
-        rows[0] = reinterpret_cast<float*>(target.texel_address(x, y));
-        rows[1] = reinterpret_cast<float*>(target.texel_address(x, y + 1));
-        std::memcpy(stored, rows[0], 2 * sizeof(float));
-        std::memcpy(stored + 2, rows[1], 2 * sizeof(float));
-    } else {  // at the target's right or bottom edge: the lanes beyond it are not covered
-        for (int lane = 0; lane < 4; ++lane) {
-            stored[lane] = mask & (1u << lane) ? target.load_depth(x + (lane & 1), y + (lane >> 1)) : 0.0f;
+/// Requests the texels of `rect` of `target` (a depth buffer) for writing, every row at once: the
+/// rows of a tile are a pitch apart, which the hardware prefetcher does not follow, and touched
+/// first by the depth test each would wait on memory (the shadow pass: about 15% faster).
+inline void prefetch_rect(const raster::Surface& target, const raster::Rect& rect) {
+    const raster::Rect r = raster::intersect(rect, {0, 0, target.width(), target.height()});
+    if (r.empty()) return;
+    const std::size_t row_bytes = std::size_t(r.right - r.left) * raster::bytes_per_texel(target.format());
+    for (int y = r.top; y < r.bottom; ++y) {
+        const std::byte* row = target.texel_address(r.left, y);
+        for (std::size_t b = 0; b < row_bytes; b += 64) __builtin_prefetch(row + b, 1);
+    }
+}
+
+/// A tile's depth test: the draw's depth buffer (none when the test is off) and its state.
+struct TileDepth {
+    raster::Surface* target;  ///< null: no depth test
+    raster::Comparison func;  ///< passes where `depth func stored`
+    bool write;               ///< stores the depths that pass
+    float min_depth;          ///< the viewport's depth range, which depths are clamped to
+    float max_depth;          ///< (upper end)
+
+    TileDepth(const PipelineState& state, const RenderTargets& targets)
+        : target(state.depth.enable ? targets.depth : nullptr),
+          func(state.depth.func),
+          write(state.depth.enable && targets.depth && state.depth.write),
+          min_depth(state.viewport.min_depth),
+          max_depth(state.viewport.max_depth) {}
+
+    explicit operator bool() const { return target != nullptr; }  ///< whether depth is tested
+
+    /// Requests the tile's depth rows before its first primitive (prefetch_rect).
+    void prefetch(const raster::Rect& rect) const;
+
+    /// The depth test of the covered lanes `mask` of the quad at (x, y), even (lane i at
+    /// x + (i & 1), y + (i >> 1)): D3D11's `depth func stored` with the depth clamped to
+    /// [min_depth, max_depth]. Returns the lanes that pass; with `write`, stores their depths
+    /// (only theirs: a quad's other lanes may lie outside the tile, another thread's). Four lanes
+    /// at once, the same bits as raster::compare lane by lane.
+    unsigned test_quad(int x, int y, Lanes<4> z, unsigned mask) const {
+        const Lanes<4> d = select(z < min_depth, Lanes<4>(min_depth), select(z > max_depth, Lanes<4>(max_depth), z));
+        Lanes<4> old;
+        if (x + 1 < target->width() && y + 1 < target->height()) {
+            // Two 8-byte loads straight into the vector: a 16-byte load of two 8-byte stores to
+            // a buffer would miss store forwarding and stall.
+            typedef float pair __attribute__((vector_size(8)));
+            pair top, bottom;
+            std::memcpy(&top, target->texel_address(x, y), sizeof top);
+            std::memcpy(&bottom, target->texel_address(x, y + 1), sizeof bottom);
+            old.v = __builtin_shufflevector(top, bottom, 0, 1, 2, 3);
+        } else {  // at the target's right or bottom edge: the lanes beyond it are not covered
+            for (int lane = 0; lane < 4; ++lane) {
+                old[lane] = mask & (1u << lane) ? target->load_depth(x + (lane & 1), y + (lane >> 1)) : 0.0f;
+            }
         }
-    }
-    Lanes<4> old;
-    std::memcpy(&old, stored, sizeof old);
-    unsigned pass = 0;
-    switch (func) {
-    case raster::Comparison::Never: pass = 0; break;
-    case raster::Comparison::Less: pass = (d < old).bits(); break;
-    case raster::Comparison::Equal: pass = (d == old).bits(); break;
-    case raster::Comparison::LessEqual: pass = (d <= old).bits(); break;
-    case raster::Comparison::Greater: pass = (d > old).bits(); break;
-    case raster::Comparison::NotEqual: pass = (d != old).bits(); break;
-    case raster::Comparison::GreaterEqual: pass = (d >= old).bits(); break;
-    case raster::Comparison::Always: pass = 15u; break;
-    }
-    pass &= mask;
-    if (write) {
-        for (unsigned m = pass; m; m &= m - 1) {
-            const int lane = __builtin_ctz(m);
-            target.store_depth(x + (lane & 1), y + (lane >> 1), d[lane]);
+        unsigned pass = 0;
+        switch (func) {
+        case raster::Comparison::Never: pass = 0; break;
+        case raster::Comparison::Less: pass = (d < old).bits(); break;
+        case raster::Comparison::Equal: pass = (d == old).bits(); break;
+        case raster::Comparison::LessEqual: pass = (d <= old).bits(); break;
+        case raster::Comparison::Greater: pass = (d > old).bits(); break;
+        case raster::Comparison::NotEqual: pass = (d != old).bits(); break;
+        case raster::Comparison::GreaterEqual: pass = (d >= old).bits(); break;
+        case raster::Comparison::Always: pass = 15u; break;
         }
+        pass &= mask;
+        if (write) {
+            for (unsigned m = pass; m; m &= m - 1) {
+                const int lane = __builtin_ctz(m);
+                target->store_depth(x + (lane & 1), y + (lane >> 1), d[lane]);
+            }
+        }
+        return pass;
     }
-    return pass;
+};
+
+inline void TileDepth::prefetch(const raster::Rect& rect) const {
+    if (target) prefetch_rect(*target, rect);
 }
 
 /// The four lanes of plane `plane` (a + b l1 + c l2) of `planes` at a quad's barycentrics.
@@ -76,6 +114,53 @@ inline Lanes<4> eval_plane_quad(const float* planes, int plane, const raster::Qu
     std::memcpy(&l2, q.l2.data(), sizeof l2);
     const float* p = planes + plane * 3;
     return Lanes<4>(p[0]) + l1 * p[1] + l2 * p[2];
+}
+
+/// Writes lanes `keep` of `colour` to `target` without blending (a blend state that is off and
+/// writes every channel), quad q's lanes at (qx[q] + (i & 1), qy[q] + (i >> 1 & 1)): the texels
+/// converted in vector form, with the bits of Surface::store. Other formats go through it.
+template <int N>
+inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, unsigned keep,
+                        const LaneVec<4, Lanes<N>>& colour) {
+    using F = Lanes<N>;
+    const auto at = [&](int i) { return target.texel_address(qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1)); };
+    switch (target.format()) {
+    case raster::Format::R32G32B32A32_FLOAT:
+        for (int g = 0; g < N; g += 4) {
+            if (!((keep >> g) & 15u)) continue;
+            Lanes<4>::Vector channel[4], texel[4];
+            for (int c = 0; c < 4; ++c) std::memcpy(&channel[c], reinterpret_cast<const float*>(&colour[c].v) + g, 16);
+            transpose4(channel, texel);  // its own inverse
+            for (int i = 0; i < 4; ++i) {
+                if (keep & (1u << (g + i))) std::memcpy(at(g + i), &texel[i], 16);
+            }
+        }
+        return;
+    case raster::Format::R8G8B8A8_UNORM: {  // float4_to_unorm8x4: clamp (NaN to 0), * 255 + 0.5, truncate
+        using Ints = typename LaneMask<N>::Vector;
+        Ints word{};
+        for (int c = 0; c < 4; ++c) {
+            const F positive = select(colour[c] > 0.0f, colour[c], F(0.0f));
+            const F clamped = select(positive < 1.0f, positive, F(1.0f));
+            word |= __builtin_convertvector((clamped * 255.0f + 0.5f).v, Ints) << (8 * c);
+        }
+        std::int32_t words[N];
+        std::memcpy(words, &word, sizeof words);
+        for (unsigned m = keep; m; m &= m - 1) std::memcpy(at(__builtin_ctz(m)), &words[__builtin_ctz(m)], 4);
+        return;
+    }
+    case raster::Format::R32_FLOAT:
+        for (unsigned m = keep; m; m &= m - 1) {
+            const int i = __builtin_ctz(m);
+            std::memcpy(at(i), reinterpret_cast<const float*>(&colour.x.v) + i, 4);
+        }
+        return;
+    default:
+        for (unsigned m = keep; m; m &= m - 1) {
+            const int i = __builtin_ctz(m);
+            target.store(qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1), lane(colour, i));
+        }
+    }
 }
 
 }  // namespace detail
@@ -94,9 +179,7 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
     using Result = typename detail::pixel_result<Shader, PixelIn>::type;
     constexpr bool may_discard = detail::is_optional<Result>::value;
 
-    raster::Surface* depth = state.depth.enable ? targets.depth : nullptr;
-    const bool depth_writes = depth && state.depth.write;
-    const float min_depth = state.viewport.min_depth, max_depth = state.viewport.max_depth;
+    const detail::TileDepth depth(state, targets);
     const auto primitives = setup.primitives();
     // Counted locally and added once per tile: a counter in shared memory written per pixel
     // would bounce its cache line between the threads.
@@ -106,32 +189,26 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
         const float* planes = setup.planes(prim);
         raster::rasterize(prim, rect, [&](const raster::QuadFragment& q) {
             capture.quad(q.x, q.y, q.mask, prim.primitive_id, prim.front_face);
-            // Lane by lane across the quad, so that the compiler can vectorise each plane.
-            const auto eval = [&](int plane, int lane) {
-                const float* p = planes + plane * 3;
-                return p[0] + q.l1[std::size_t(lane)] * p[1] + q.l2[std::size_t(lane)] * p[2];
-            };
-            std::array<float, 4> z, depths;
+            const Lanes<4> z = detail::eval_plane_quad(planes, 0, q);
+            std::array<float, 4> depths;
             for (int lane = 0; lane < 4; ++lane) {
-                z[std::size_t(lane)] = eval(0, lane);
-                const float d = z[std::size_t(lane)];
-                depths[std::size_t(lane)] = d < min_depth ? min_depth : (d > max_depth ? max_depth : d);
+                const float d = z[lane];
+                depths[std::size_t(lane)] = d < depth.min_depth ? depth.min_depth : (d > depth.max_depth ? depth.max_depth : d);
             }
             const auto depth_passes = [&](int lane) {
                 const int x = q.x + (lane & 1), y = q.y + (lane >> 1);
-                const float stored = depth->load_depth(x, y);
-                const bool passed = raster::compare(state.depth.func, depths[std::size_t(lane)], stored);
+                const float stored = depth.target->load_depth(x, y);
+                const bool passed = raster::compare(depth.func, depths[std::size_t(lane)], stored);
                 capture.depth_test(x, y, depths[std::size_t(lane)], stored, passed);
                 if (!passed) return false;
-                if (depth_writes) depth->store_depth(x, y, depths[std::size_t(lane)]);
+                if (depth.write) depth.target->store_depth(x, y, depths[std::size_t(lane)]);
                 return true;
             };
             unsigned mask = q.mask;
             // Early depth, before any interpolation: without discard the order cannot be observed.
             if (depth && !may_discard) {
                 if constexpr (std::is_same_v<Capture, NoCapture>) {
-                    mask = detail::depth_test_quad(*depth, state.depth.func, depth_writes, min_depth, max_depth, q.x,
-                                                   q.y, detail::eval_plane_quad(planes, 0, q), mask);
+                    mask = depth.test_quad(q.x, q.y, z, mask);
                 } else {  // lane by lane, so that capture sees each test (the same results)
                     for (int lane = 0; lane < 4; ++lane) {
                         if ((mask & (1u << lane)) && !depth_passes(lane)) mask &= ~(1u << lane);
@@ -139,25 +216,22 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
                 }
             }
             if (mask == 0) return;
-            // Planes across the four lanes (vectorisable), then gathered into each lane's input.
-            std::array<float, 4> w;
-            for (int lane = 0; lane < 4; ++lane) w[std::size_t(lane)] = 1.0f / eval(1, lane);
-            std::array<std::array<float, 4>, stride> across;
+            // Planes across the four lanes, then gathered into each lane's input.
+            const Lanes<4> w = Lanes<4>(1.0f) / detail::eval_plane_quad(planes, 1, q);
+            std::array<Lanes<4>, stride> across;
             for (int lane = 0; lane < 4; ++lane) {
-                across[0][std::size_t(lane)] = float(q.x + (lane & 1)) + 0.5f;
-                across[1][std::size_t(lane)] = float(q.y + (lane >> 1)) + 0.5f;
-                across[2][std::size_t(lane)] = z[std::size_t(lane)];
-                across[3][std::size_t(lane)] = w[std::size_t(lane)];
+                across[0][lane] = float(q.x + (lane & 1)) + 0.5f;
+                across[1][lane] = float(q.y + (lane >> 1)) + 0.5f;
             }
+            across[2] = z;
+            across[3] = w;
             for (int k = 0; k < attribute_count; ++k) {
-                for (int lane = 0; lane < 4; ++lane) {
-                    const float value = eval(2 + k, lane);
-                    across[std::size_t(4 + k)][std::size_t(lane)] = prim.affine ? value : value * w[std::size_t(lane)];
-                }
+                const Lanes<4> value = detail::eval_plane_quad(planes, 2 + k, q);
+                across[std::size_t(4 + k)] = prim.affine ? value : value * w;
             }
             std::array<std::array<float, stride>, 4> lanes;
             for (int k = 0; k < stride; ++k) {
-                for (int lane = 0; lane < 4; ++lane) lanes[std::size_t(lane)][std::size_t(k)] = across[std::size_t(k)][std::size_t(lane)];
+                for (int lane = 0; lane < 4; ++lane) lanes[std::size_t(lane)][std::size_t(k)] = across[std::size_t(k)][lane];
             }
             if constexpr (has_pixel) {
                 std::array<PixelIn, 4> quad;
@@ -242,12 +316,11 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
     constexpr int stride = int(sizeof(PixelIn) / sizeof(float));
     constexpr int quads = N / 4;
     constexpr bool may_discard = !std::is_same_v<typename detail::pixel_result<Shader, Wide>::type, LaneVec<4, F>>;
-    raster::Surface* depth = state.depth.enable ? targets.depth : nullptr;
-    const bool depth_writes = depth && state.depth.write;
-    const float min_depth = state.viewport.min_depth, max_depth = state.viewport.max_depth;
+    const detail::TileDepth depth(state, targets);
     const auto primitives = setup.primitives();
     std::uint64_t pixels_shaded = 0;
 
+    if (!indices.empty()) depth.prefetch(rect);
     // The quads waiting to be shaded: positions, coverage and barycentrics per lane.
     int count = 0;
     int qx[quads], qy[quads];
@@ -269,7 +342,9 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
                 const float* p = planes + plane * 3;
                 return F(p[0]) + b1 * p[1] + b2 * p[2];
             };
-            F across[stride];
+            // Interpolated straight into the stage's input: Wide is `stride` lane values in a row.
+            Wide in;
+            F* const across = std::launder(reinterpret_cast<F*>(&in));
             // Affine: 1 / w is the constant plane[3] (its steps are 0), the same bits as evaluated.
             const F w = prim.affine ? F(1.0f / planes[3]) : F(1.0f) / eval(1);
             for (int i = 0; i < N; ++i) {
@@ -284,8 +359,6 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
             } else {
                 for (int k = 4; k < stride; ++k) across[k] = eval(k - 2) * w;
             }
-            Wide in;
-            std::memcpy(&in, across, sizeof in);
             const ScopedLiveLanes live(mask);  // sampling skips the lanes not covered
             const auto result = [&] {
                 if constexpr (requires(const PixelContext<Wide>& c) { shader.pixel(in, c); }) {
@@ -306,19 +379,21 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
                     for (int q = 0; q < count; ++q) {
                         Lanes<4> z;
                         std::memcpy(&z, reinterpret_cast<const float*>(&across[2]) + 4 * q, sizeof z);
-                        passed |= detail::depth_test_quad(*depth, state.depth.func, depth_writes, min_depth, max_depth,
-                                                          qx[q], qy[q], z, (keep >> (4 * q)) & 15u)
-                                  << (4 * q);
+                        passed |= depth.test_quad(qx[q], qy[q], z, (keep >> (4 * q)) & 15u) << (4 * q);
                     }
                     keep = passed;
                 }
             } else {
                 colour = &result;
             }
-            if (raster::Surface* target = targets.color[0]) {  // one colour: SV_Target0
+            const raster::TargetBlend& blend = state.blend.target(0);
+            raster::Surface* target = targets.color[0];  // one colour: SV_Target0
+            if (target && !blend.enable && blend.write_mask == raster::WriteAll) {
+                detail::store_lanes<N>(*target, qx, qy, keep, *colour);
+            } else if (target) {
                 for (unsigned m = keep; m; m &= m - 1) {
                     const int i = __builtin_ctz(m);
-                    raster::merge_pixel(*target, qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1), state.blend.target(0),
+                    raster::merge_pixel(*target, qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1), blend,
                                         lane(*colour, i), state.blend.factor);
                 }
             }
@@ -329,8 +404,7 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
             unsigned m = q.mask;
             // Early depth, before any interpolation, where the stage cannot discard (shade_tile's).
             if (depth && !may_discard) {
-                m = detail::depth_test_quad(*depth, state.depth.func, depth_writes, min_depth, max_depth, q.x, q.y,
-                                            detail::eval_plane_quad(planes, 0, q), m);
+                m = depth.test_quad(q.x, q.y, detail::eval_plane_quad(planes, 0, q), m);
             }
             if (m == 0) return;
             qx[count] = q.x;
@@ -374,6 +448,13 @@ std::uint64_t shade_tile_lanes16_avx512(const Shader& shader, const PipelineStat
     return shade_tile_lanes<Shader, PixelIn, 16>(shader, state, targets, setup, indices, rect);
 }
 
+/// The tile of a draw without a pixel stage: coverage and the depth test, four lanes a quad, as
+/// shade_tile does it without one (the same bits and count: the pixels that passed, or were
+/// covered with depth off). Not a template: no shader is involved (back_end.cpp).
+std::uint64_t depth_only_tile(const PipelineState& state, const RenderTargets& targets,
+                              const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
+                              const raster::Rect& rect);
+
 /// The lane widths the back end can run: 1 (the one-lane stage), 4, 8 and 16.
 enum class LaneWidth : int { one = 1, four = 4, eight = 8, sixteen = 16 };
 
@@ -383,12 +464,15 @@ LaneWidth native_lane_width() noexcept;
 bool lane_width_native(LaneWidth width) noexcept;
 
 /// The tile with the pixel stage on `width` lanes where the shader has a lane stage (the native
-/// kernel where the CPU runs it, else the portable one, with the same bits), else one lane.
+/// kernel where the CPU runs it, else the portable one, with the same bits), else one lane;
+/// depth_only_tile without a pixel stage.
 template <class Shader, class PixelIn>
 std::uint64_t shade_tile_at(LaneWidth width, const Shader& shader, const PipelineState& state,
                             const RenderTargets& targets, const raster::SetupBuffer& setup,
                             std::span<const std::uint32_t> indices, const raster::Rect& rect) {
-    if constexpr (HasLanePixelStage<Shader, PixelIn, 4> && HasLanePixelStage<Shader, PixelIn, 8> &&
+    if constexpr (!HasPixelStage<Shader, PixelIn>) {
+        return depth_only_tile(state, targets, setup, indices, rect);
+    } else if constexpr (HasLanePixelStage<Shader, PixelIn, 4> && HasLanePixelStage<Shader, PixelIn, 8> &&
                   HasLanePixelStage<Shader, PixelIn, 16>) {
         const bool native = lane_width_native(width);
         switch (width) {

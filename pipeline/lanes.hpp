@@ -87,10 +87,21 @@ struct alignas(4 * N) LaneMask {  // aligned as Lanes
     bool operator[](int i) const { return lanes()[i] != 0; }  ///< lane i
     /// Bit i set where lane i is true.
     unsigned bits() const {
+#if defined(__SSE2__)
+        // movmskps per four lanes (the sign bits): a chain of extracts and tests otherwise.
+        unsigned b = 0;
+        for (int g = 0; g < N / 4; ++g) {
+            typename detail::lane_vectors<4>::floats part;
+            std::memcpy(&part, reinterpret_cast<const char*>(&v) + 16 * g, sizeof part);
+            b |= unsigned(__builtin_ia32_movmskps(part)) << (4 * g);
+        }
+        return b;
+#else
         const auto l = lanes();
         unsigned b = 0;
         for (int i = 0; i < N; ++i) b |= (l[i] != 0 ? 1u : 0u) << i;
         return b;
+#endif
     }
 
 private:
@@ -388,6 +399,22 @@ public:
 private:
     unsigned previous_;
 };
+
+namespace detail {
+/// Four rows of four floats as their four columns (a 4 x 4 transpose): four RGBA texels as
+/// four lanes of x, y, z and w, and back.
+inline void transpose4(const Lanes<4>::Vector (&t)[4], Lanes<4>::Vector (&c)[4]) noexcept {
+    const auto xy01 = __builtin_shufflevector(t[0], t[1], 0, 4, 1, 5);
+    const auto xy23 = __builtin_shufflevector(t[2], t[3], 0, 4, 1, 5);
+    const auto zw01 = __builtin_shufflevector(t[0], t[1], 2, 6, 3, 7);
+    const auto zw23 = __builtin_shufflevector(t[2], t[3], 2, 6, 3, 7);
+    c[0] = __builtin_shufflevector(xy01, xy23, 0, 1, 4, 5);
+    c[1] = __builtin_shufflevector(xy01, xy23, 2, 3, 6, 7);
+    c[2] = __builtin_shufflevector(zw01, zw23, 0, 1, 4, 5);
+    c[3] = __builtin_shufflevector(zw01, zw23, 2, 3, 6, 7);
+}
+
+}  // namespace detail
 
 // ---------------------------------------------------------------------------------------------
 // Stage structs over lanes. A stage struct template T<F> of floats and Vec<K, F> members (T<float>

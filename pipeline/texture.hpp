@@ -411,29 +411,59 @@ inline typename LaneMask<N>::Vector point_texels(Lanes<N> u, int n) noexcept {
     }
 }
 
+/// The texels of level `s` at texel indices y * width + x, one per lane (a gather), converted
+/// as Surface::load converts them: the same bits.
+template <int N>
+inline LaneVec<4, Lanes<N>> gather_texels(const raster::Surface& s, typename LaneMask<N>::Vector index) noexcept {
+    using Ints = typename LaneMask<N>::Vector;
+    using Floats = typename Lanes<N>::Vector;
+    std::int32_t at[N];  // read as an array (see LaneMask::lanes)
+    std::memcpy(at, &index, sizeof at);
+    const std::byte* base = s.bytes().data();
+    LaneVec<4, Lanes<N>> out;
+    switch (s.format()) {
+    case raster::Format::R32G32B32A32_FLOAT:
+        for (int g = 0; g < N; g += 4) {
+            Lanes<4>::Vector texel[4], channel[4];
+            for (int i = 0; i < 4; ++i) std::memcpy(&texel[i], base + std::size_t(at[g + i]) * 16, 16);
+            transpose4(texel, channel);
+            for (int c = 0; c < 4; ++c) std::memcpy(reinterpret_cast<float*>(&out[c].v) + g, &channel[c], 16);
+        }
+        return out;
+    case raster::Format::R8G8B8A8_UNORM: {
+        std::int32_t word[N];
+        for (int i = 0; i < N; ++i) std::memcpy(&word[i], base + std::size_t(at[i]) * 4, 4);
+        Ints w;
+        std::memcpy(&w, word, sizeof w);
+        for (int c = 0; c < 4; ++c) {  // unorm8_to_float: value * (1 / 255)
+            out[c] = Lanes<N>(__builtin_convertvector((w >> (8 * c)) & 255, Floats)) * (1.0f / 255.0f);
+        }
+        return out;
+    }
+    case raster::Format::R32_FLOAT:
+    case raster::Format::D32_FLOAT:
+        for (int i = 0; i < N; ++i) std::memcpy(reinterpret_cast<float*>(&out.x.v) + i, base + std::size_t(at[i]) * 4, 4);
+        break;
+    case raster::Format::R8_UNORM: {
+        Ints w;
+        std::int32_t byte[N];
+        for (int i = 0; i < N; ++i) byte[i] = std::int32_t(std::uint8_t(base[at[i]]));
+        std::memcpy(&w, byte, sizeof w);
+        out.x = Lanes<N>(__builtin_convertvector(w, Floats)) * (1.0f / 255.0f);
+        break;
+    }
+    }
+    out.y = Lanes<N>(0.0f);  // one-channel formats: D3D11's defaults
+    out.z = Lanes<N>(0.0f);
+    out.w = Lanes<N>(1.0f);
+    return out;
+}
+
 /// Point samples of level 0 for N lanes in address mode Mode: texel coordinates as point_texel
-/// computes them, then one load per lane (a gather).
+/// computes them, then one gather.
 template <TextureAddressMode Mode, int N>
 inline LaneVec<4, Lanes<N>> point_samples(const raster::Surface& s, const LaneVec<2, Lanes<N>>& uv) noexcept {
-    std::int32_t x[N], y[N];  // read as arrays (see LaneMask::lanes)
-    const auto tx = point_texels<Mode>(uv.x, s.width());
-    const auto ty = point_texels<Mode>(uv.y, s.height());
-    std::memcpy(x, &tx, sizeof x);
-    std::memcpy(y, &ty, sizeof y);
-    LaneVec<4, Lanes<N>> out;
-    if (s.format() == raster::Format::R32G32B32A32_FLOAT) {
-        for (int i = 0; i < N; ++i) {
-            float texel[4];
-            std::memcpy(texel, s.texel_address(x[i], y[i]), sizeof texel);
-            out.x[i] = texel[0];
-            out.y[i] = texel[1];
-            out.z[i] = texel[2];
-            out.w[i] = texel[3];
-        }
-    } else {
-        for (int i = 0; i < N; ++i) set_lane(out, i, s.load(x[i], y[i]));
-    }
-    return out;
+    return gather_texels<N>(s, point_texels<Mode>(uv.y, s.height()) * s.width() + point_texels<Mode>(uv.x, s.width()));
 }
 
 template <class Derived>

@@ -80,26 +80,22 @@ struct ShadowMap {
     /// How much of light 0 reaches a point, from its light-clip position: 1 lit, 0 in shadow,
     /// between with PCF. Outside the map (texture coordinates outside [0, 1] or depth outside
     /// [0, 1]) counts as lit, and so does everything when no map is bound.
-    float lit(const glm::vec4& light_clip, bool = true) const {
+    float lit(const glm::vec4& light_clip) const {
         if (!depth.bound()) return 1.0f;
         const Projected<float> p = project(light_clip);
         if (!p.inside) return 1.0f;
         // "If the depth value of the light is within the depth value sampled from the texture".
         return depth.SampleCmpLevelZero(sampler, p.st, p.light_depth);
     }
-    /// lit() for N lanes, sampling the map only for the lanes of `active` (the others' values are
-    /// what lit() gives where the map is not sampled: 1 outside the map, else 0).
+    /// lit() for N lanes: each lane as lit(), the map sampled only for the lanes inside it.
     template <int N>
-    pipeline::Lanes<N> lit(const pipeline::LaneVec<4, pipeline::Lanes<N>>& light_clip,
-                           pipeline::LaneMask<N> active = pipeline::Lanes<N>(0.0f) == pipeline::Lanes<N>(0.0f)) const {
+    pipeline::Lanes<N> lit(const pipeline::LaneVec<4, pipeline::Lanes<N>>& light_clip) const {
         using F = pipeline::Lanes<N>;
         if (!depth.bound()) return F(1.0f);
         const Projected<F> p = project(light_clip);
-        const pipeline::LaneMask<N> sampled = p.inside & active;
-        if (!any(sampled)) return F(1.0f);
-        return select(p.inside, depth.SampleCmpLevelZero(sampler, p.st, p.light_depth, sampled), F(1.0f));
+        if (!any(p.inside)) return F(1.0f);
+        return select(p.inside, depth.SampleCmpLevelZero(sampler, p.st, p.light_depth, p.inside), F(1.0f));
     }
-
 
     /// Throws std::invalid_argument naming the shader and the bad value: a sampler that is
     /// not a valid comparison sampler, a non-finite bias, a bound map that is not one-channel

@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "pipeline/back_end.hpp"
 #include "pipeline/lanes.hpp"
 #include "pipeline/pipeline.hpp"
 #include "pipeline/texture.hpp"
@@ -52,8 +53,8 @@ bool same_bits(const glm::vec4& a, const glm::vec4& b) {
 }
 
 /// A w x h RGBA32F texture of values that differ per texel and channel.
-raster::Surface pattern(int w, int h) {
-    raster::Surface s(w, h, raster::Format::R32G32B32A32_FLOAT);
+raster::Surface pattern(int w, int h, raster::Format format = raster::Format::R32G32B32A32_FLOAT) {
+    raster::Surface s(w, h, format);
     Floats f;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) s.store(x, y, {f.next(0, 1), f.next(0, 1), f.next(0, 1), f.next(0, 1)});
@@ -98,8 +99,12 @@ TEMPLATE_TEST_CASE_SIG("Lanes: arithmetic, comparisons and select give each lane
 
 TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sample, bit for bit", "[lanes][texture]",
                        ((int N), N), 4, 8, 16) {
-    const raster::Surface level = pattern(13, 7);
-    pipeline::Texture2D mipped(pattern(16, 16));
+    // Every format (the point path gathers and converts each in vector form), float and UNORM mips.
+    const auto format = GENERATE(raster::Format::R32G32B32A32_FLOAT, raster::Format::R8G8B8A8_UNORM,
+                                 raster::Format::R32_FLOAT, raster::Format::D32_FLOAT, raster::Format::R8_UNORM);
+    INFO("format " << raster::format_name(format));
+    const raster::Surface level = pattern(13, 7, format);
+    pipeline::Texture2D mipped(pattern(16, 16, format == raster::Format::D32_FLOAT ? raster::Format::R32_FLOAT : format));
     mipped.generate_mips();
     Floats f;
     using pipeline::TextureAddressMode;
@@ -128,6 +133,37 @@ TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sam
                 }
             }
         }
+    }
+}
+
+TEMPLATE_TEST_CASE_SIG("store_lanes writes the kept lanes as Surface::store does, and only those", "[lanes]",
+                       ((int N), N), 4, 8, 16) {
+    const auto format = GENERATE(raster::Format::R32G32B32A32_FLOAT, raster::Format::R8G8B8A8_UNORM,
+                                 raster::Format::R32_FLOAT, raster::Format::D32_FLOAT, raster::Format::R8_UNORM);
+    INFO("format " << raster::format_name(format));
+    Floats f;
+    for (int round = 0; round < 20; ++round) {
+        raster::Surface wide(8, 8, format), one(8, 8, format);
+        wide.clear({0.25f, 0.5f, 0.75f, 1.0f});
+        one.clear({0.25f, 0.5f, 0.75f, 1.0f});
+        int qx[N / 4], qy[N / 4];
+        for (int q = 0; q < N / 4; ++q) {  // distinct quads of the 4 x 4 grid of quads
+            qx[q] = 2 * ((q + round) % 4);
+            qy[q] = 2 * (((q + round) / 4) % 4);
+        }
+        LaneVec<4, Lanes<N>> colour;
+        for (int c = 0; c < 4; ++c) {
+            for (int i = 0; i < N; ++i) {  // out of range, NaN and exact halves of UNORM steps included
+                colour[c][i] = (i + c + round) % 7 == 0 ? std::numeric_limits<float>::quiet_NaN()
+                                                        : ((i + round) % 5 == 0 ? 127.5f / 255.0f : f.next(-0.5f, 1.5f));
+            }
+        }
+        const unsigned keep = unsigned(f.next(0.0f, 1.0f) * float(1u << N)) | 1u;
+        pipeline::detail::store_lanes<N>(wide, qx, qy, keep, colour);
+        for (int i = 0; i < N; ++i) {
+            if (keep & (1u << i)) one.store(qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1), pipeline::lane(colour, i));
+        }
+        REQUIRE(std::memcmp(wide.bytes().data(), one.bytes().data(), one.bytes().size()) == 0);
     }
 }
 
