@@ -201,7 +201,7 @@ void FrameRenderer::resize(int width, int height) {
     blur_h_ = raster::Surface(width, height, render_texture_format);
     blur_v_ = raster::Surface(width, height, render_texture_format);
     back_buffer_ = raster::Surface(width, height, raster::Format::R8G8B8A8_UNORM);
-    quad_ = fullscreen_quad(width, height);
+    full_screen_ = fullscreen_triangle(width, height);
     width_ = width;
     height_ = height;
 }
@@ -452,7 +452,7 @@ PassStats FrameRenderer::draw_full_screen(const Shader& shader, const States& st
     pipeline::RenderTargets targets;
     targets.color[0] = &target;
     PassStats pass;
-    pass.draws = draw_mesh(renderer_, shader, quad_, states.quad, targets);
+    pass.draws = draw_mesh(renderer_, shader, full_screen_, states.quad, targets);
     return pass;
 }
 

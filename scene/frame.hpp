@@ -10,9 +10,10 @@
 //   3 "scene"           terrain (TessellationQuadShader: normal map, light 0, shadows), sphere
 //                       (LightShader, both lights, specular), cube (ShadowShader), snow
 //                       (GeometryShader) into an RGBA32F texture cleared to docs/scene.md's colour
-//   4 "horizontal blur" HorizontalBlurShader on the full-screen quad, into a second RGBA32F
+//   4 "horizontal blur" HorizontalBlurShader on the full-screen triangle (the seed's quad as one
+//                       triangle: no diagonal splits quads), into a second RGBA32F
 //   5 "vertical blur"   VerticalBlurShader, into a third
-//   6 "back buffer"     TextureShader on the full-screen quad into the R8G8B8A8_UNORM back buffer
+//   6 "back buffer"     TextureShader on the full-screen triangle into the R8G8B8A8_UNORM back buffer
 //
 // Depth of field off skips 2, 4 and 5 (pass 6 then shows the scene texture); shadows off skips
 // 1 (nothing bound as the shadow map: everything lit). Skipped passes are not listed in the
@@ -159,14 +160,14 @@ private:
     template <class Terrain, class Sphere, class Cube, class Snow>
     PassStats draw_view(const Terrain& terrain, const Sphere& sphere, const Cube& cube, const Snow& snow,
                         const States& states, raster::Surface& colour, const glm::vec4& clear, bool wireframe);
-    /// Passes 4 to 6: the full-screen quad into one colour target.
+    /// Passes 4 to 6: the full-screen triangle into one colour target.
     template <class Shader>
     PassStats draw_full_screen(const Shader& shader, const States& states, raster::Surface& target);
 
     pipeline::Renderer renderer_;
     FrameCapture* capture_ = nullptr;
     pipeline::Texture2D heightmap_, normal_map_, terrain_texture_, snowflake_, white_;
-    Mesh terrain_, sphere_, cube_, quad_;
+    Mesh terrain_, sphere_, cube_, full_screen_;
     glm::vec3 sphere_centre_{0.0f}, cube_centre_{0.0f};
 
     /// The snow's time-0 state: x and z, and y0 in double, as snow_points() computes them.

@@ -104,6 +104,20 @@ Mesh fullscreen_quad(int width, int height) {
     return mesh;
 }
 
+Mesh fullscreen_triangle(int width, int height) {
+    require_size(width, height, "fullscreen_triangle");
+    const float l = -float(width) / 2.0f, t = float(height) / 2.0f;
+    const glm::vec3 n(0.0f, 0.0f, -1.0f);
+    Mesh mesh;
+    mesh.vertices = {
+        {{l, t, 0.0f}, {0.0f, 0.0f}, n},
+        {{l + 2.0f * float(width), t, 0.0f}, {2.0f, 0.0f}, n},
+        {{l, t - 2.0f * float(height), 0.0f}, {0.0f, 2.0f}, n},
+    };
+    mesh.indices = {0, 1, 2};
+    return mesh;
+}
+
 glm::mat4 orthographic_pixels(int width, int height) {
     require_size(width, height, "orthographic_pixels");
     const float w = float(width) / 2.0f, h = float(height) / 2.0f;

@@ -62,7 +62,15 @@ Mesh cube();
 /// size.
 Mesh fullscreen_quad(int width, int height);
 
-/// The orthographic projection for `fullscreen_quad`: x in [-w/2, w/2] and y in [-h/2, h/2] fill
+/// The full-screen triangle that the full-screen passes draw: the quad's rectangle inside one
+/// triangle, corners (-w/2, h/2, 0) uv (0, 0), (3w/2, h/2, 0) uv (2, 0) and (-w/2, -3h/2, 0)
+/// uv (0, 2), normal (0, 0, -1), clockwise on screen. At every pixel centre it gives the quad's
+/// uv, and no diagonal splits the 2 x 2 quads of the screen (the parts beyond the viewport stay
+/// inside the guard band, so they are not clipped). Throws std::invalid_argument for a
+/// non-positive size.
+Mesh fullscreen_triangle(int width, int height);
+
+/// The orthographic projection for `fullscreen_quad` and `fullscreen_triangle`: x in [-w/2, w/2] and y in [-h/2, h/2] fill
 /// the viewport; view-space z in [-1, 1] maps to depth [0, 1] (the quad at z = 0 has depth 0.5).
 /// Throws std::invalid_argument for a non-positive size.
 glm::mat4 orthographic_pixels(int width, int height);

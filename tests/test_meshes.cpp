@@ -193,6 +193,27 @@ TEST_CASE("the full-screen quad covers the viewport, uv (0, 0) at the top-left",
     CHECK_THROWS_AS(orthographic_pixels(1280, -1), std::invalid_argument);
 }
 
+TEST_CASE("the full-screen triangle holds the viewport, with the quad's uv at its corners", "[scene][meshes]") {
+    const Mesh m = fullscreen_triangle(1280, 720);
+    REQUIRE(m.vertices.size() == 3u);
+    REQUIRE(m.indices == std::vector<std::uint32_t>{0, 1, 2});
+    const glm::mat4 p = orthographic_pixels(1280, 720);
+    const glm::vec2 expected_pixels[3] = {{0, 0}, {2560, 0}, {0, 1440}};
+    const glm::vec2 expected_uv[3] = {{0, 0}, {2, 0}, {0, 2}};
+    glm::vec2 px[3];
+    for (int k = 0; k < 3; ++k) {
+        px[k] = to_pixels(p, m.vertices[std::size_t(k)].position, 1280, 720);
+        CHECK(px[k].x == expected_pixels[k].x);
+        CHECK(px[k].y == expected_pixels[k].y);
+        CHECK(m.vertices[std::size_t(k)].tex == expected_uv[k]);
+        const glm::vec4 clip = p * glm::vec4(m.vertices[std::size_t(k)].position, 1.0f);
+        CHECK(clip.z / clip.w == 0.5f);
+    }
+    // Clockwise, as the quad's triangles; its hypotenuse passes through the far corner (1280, 720).
+    CHECK(screen_area(px[0], px[1], px[2]) == 2.0f * 1280.0f * 1440.0f);
+    CHECK_THROWS_AS(fullscreen_triangle(1280, 0), std::invalid_argument);
+}
+
 TEST_CASE("xorshift32 is Marsaglia's 13, 17, 5", "[scene][meshes]") {
     STATIC_REQUIRE(xorshift32(12345u) == 3336926330u);
     STATIC_REQUIRE(xorshift32(3336926330u) == 1697253807u);

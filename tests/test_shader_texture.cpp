@@ -28,13 +28,14 @@ TEST_CASE("TextureShader vertex: position, texture coordinate, world normal norm
     CHECK(test::call_pixel(s, out) == glm::vec4(0.1f, 0.2f, 0.3f, 0.4f));
 }
 
-TEST_CASE("TextureShader end to end: the full-screen quad shows each texel at its pixel", "[shaders]") {
-    for (const auto& [w, h] : {std::pair{16, 9}, std::pair{37, 21}}) {
-        INFO(w << " x " << h);
+TEST_CASE("TextureShader end to end: the full-screen quad and triangle show each texel at its pixel", "[shaders]") {
+    const bool triangle = GENERATE(false, true);
+    for (const auto& [w, h] : {std::pair{16, 9}, std::pair{37, 21}, std::pair{1280, 720}}) {
+        INFO(w << " x " << h << (triangle ? ", the triangle" : ", the quad"));
         raster::Surface tex(w, h, raster::Format::R32G32B32A32_FLOAT);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) tex.store(x, y, glm::vec4(float(x), float(y), float(x * y) / 7.0f, 1.0f));
-        const scene::Mesh quad = scene::fullscreen_quad(w, h);
+        const scene::Mesh quad = triangle ? scene::fullscreen_triangle(w, h) : scene::fullscreen_quad(w, h);
         TextureShader s;
         s.matrices.projection = scene::orthographic_pixels(w, h);
         s.texture = tex;
@@ -42,7 +43,7 @@ TEST_CASE("TextureShader end to end: the full-screen quad shows each texel at it
         test::ShaderTarget t(w, h, glm::vec4(-1.0f));
         pipeline::Renderer r;
         r.draw(s, std::span<const scene::MeshVertex>(quad.vertices),
-               pipeline::IndexBuffer(std::span<const std::uint32_t>(quad.indices)), pipeline::DrawArgs{6, 0, 0},
+               pipeline::IndexBuffer(std::span<const std::uint32_t>(quad.indices)), pipeline::DrawArgs{std::uint32_t(quad.indices.size()), 0, 0},
                test::scene_state(w, h, {pipeline::Topology::TriangleList, 0}, raster::CullMode::None), t.targets);
         int wrong = 0;
         for (int y = 0; y < h; ++y)
