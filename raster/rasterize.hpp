@@ -145,12 +145,19 @@ void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
                 if (mask == 0) continue;
             }
             // Quads at even offsets of the block; their weights from the exact edge functions,
-            // stepped in integers from the quad's first pixel.
+            // stepped from the quad's first pixel. In doubles, which hold them exactly (below
+            // 2^53: fixed_point.hpp), so that the four lanes convert to float together; float(e)
+            // of the exact integer is the one rounding either way.
             for (int qy = y0 & ~1; qy < y1; qy += 2) {
                 const std::int64_t py = pixel_centre(by + qy);
-                std::int64_t e1 = s.a[1] * pixel_centre(bx + (x0 & ~1)) + s.b[1] * py + s.c[1];
-                std::int64_t e2 = s.a[2] * pixel_centre(bx + (x0 & ~1)) + s.b[2] * py + s.c[2];
-                for (int qx = x0 & ~1; qx < x1; qx += 2, e1 += 2 * step * s.a[1], e2 += 2 * step * s.a[2]) {
+                double e1 = double(s.a[1] * pixel_centre(bx + (x0 & ~1)) + s.b[1] * py + s.c[1]);
+                double e2 = double(s.a[2] * pixel_centre(bx + (x0 & ~1)) + s.b[2] * py + s.c[2]);
+                const double across1 = double(2 * step * s.a[1]), across2 = double(2 * step * s.a[2]);
+                const double lane1[4] = {0.0, double(step * s.a[1]), double(step * s.b[1]),
+                                         double(step * (s.a[1] + s.b[1]))};
+                const double lane2[4] = {0.0, double(step * s.a[2]), double(step * s.b[2]),
+                                         double(step * (s.a[2] + s.b[2]))};
+                for (int qx = x0 & ~1; qx < x1; qx += 2, e1 += across1, e2 += across2) {
                     const unsigned qmask = unsigned((mask >> (qy * 8 + qx)) & 3u) |
                                            unsigned((mask >> ((qy + 1) * 8 + qx)) & 3u) << 2;
                     if (qmask == 0) continue;
@@ -158,13 +165,9 @@ void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
                     q.x = bx + qx;
                     q.y = by + qy;
                     q.mask = qmask;
-                    const std::int64_t e1s[4] = {e1, e1 + step * s.a[1], e1 + step * s.b[1],
-                                                 e1 + step * (s.a[1] + s.b[1])};
-                    const std::int64_t e2s[4] = {e2, e2 + step * s.a[2], e2 + step * s.b[2],
-                                                 e2 + step * (s.a[2] + s.b[2])};
                     for (int lane = 0; lane < 4; ++lane) {
-                        q.l1[std::size_t(lane)] = float(e1s[lane]) * s.inv_area2;
-                        q.l2[std::size_t(lane)] = float(e2s[lane]) * s.inv_area2;
+                        q.l1[std::size_t(lane)] = float(e1 + lane1[lane]) * s.inv_area2;
+                        q.l2[std::size_t(lane)] = float(e2 + lane2[lane]) * s.inv_area2;
                     }
                     sink(q);
                 }
