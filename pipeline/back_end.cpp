@@ -2,11 +2,12 @@
 
 namespace tessera::pipeline {
 
-// Built for AVX2 (popcnt, wider compares and selects) and the baseline, chosen at load time;
-// flatten, so that the rasterizer inlined into it is built for each as well.
-TESSERA_AVX2_CLONES [[gnu::flatten]] std::uint64_t depth_only_tile(const PipelineState& state, const RenderTargets& targets,
-                                                  const raster::SetupBuffer& setup,
-                                                  std::span<const std::uint32_t> indices, const raster::Rect& rect) {
+namespace {
+
+/// depth_only_tile's work, inlined into a kernel per instruction set.
+inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderTargets& targets,
+                                       const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
+                                       const raster::Rect& rect) {
     const detail::TileDepth depth(state, targets);
     const auto primitives = setup.primitives();
     std::uint64_t passed = 0;
@@ -20,6 +21,33 @@ TESSERA_AVX2_CLONES [[gnu::flatten]] std::uint64_t depth_only_tile(const Pipelin
         });
     }
     return passed;
+}
+
+// Two kernels, as the lane kernels (back_end.hpp): flatten builds the rasterizer inlined into
+// each for its instruction set (target_clones cannot be combined with flatten in Clang).
+[[gnu::flatten]] std::uint64_t depth_only_portable(const PipelineState& state, const RenderTargets& targets,
+                                                   const raster::SetupBuffer& setup,
+                                                   std::span<const std::uint32_t> indices, const raster::Rect& rect) {
+    return depth_only_kernel(state, targets, setup, indices, rect);
+}
+
+[[gnu::target("avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]] std::uint64_t depth_only_avx2(
+    const PipelineState& state, const RenderTargets& targets, const raster::SetupBuffer& setup,
+    std::span<const std::uint32_t> indices, const raster::Rect& rect) {
+    return depth_only_kernel(state, targets, setup, indices, rect);
+}
+
+}  // namespace
+
+std::uint64_t depth_only_tile(const PipelineState& state, const RenderTargets& targets,
+                              const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
+                              const raster::Rect& rect) {
+#if !defined(__SANITIZE_THREAD__)
+    // The baseline's popcount is a libgcc call per quad; AVX2's compares and selects are wider.
+    static const bool avx2 = lane_width_native(LaneWidth::eight);
+    if (avx2) return depth_only_avx2(state, targets, setup, indices, rect);
+#endif
+    return depth_only_portable(state, targets, setup, indices, rect);
 }
 
 }  // namespace tessera::pipeline

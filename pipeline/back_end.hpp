@@ -303,7 +303,8 @@ concept HasLanePixelStage =
     });
 
 /// shade_tile with the pixel stage on N lanes: the covered quads of a primitive are gathered N / 4
-/// at a time, interpolated for all N lanes at once, shaded in one call and merged lane by lane.
+/// at a time, interpolated for all N lanes at once, shaded in one call, and written (store_lanes
+/// to an opaque target, else merge_pixel lane by lane).
 /// The same bits as shade_tile: every lane computes what the one-lane path computes, in the same
 /// order.
 template <class Shader, class PixelIn, int N>

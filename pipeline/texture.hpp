@@ -466,6 +466,110 @@ inline LaneVec<4, Lanes<N>> point_samples(const raster::Surface& s, const LaneVe
     return gather_texels<N>(s, point_texels<Mode>(uv.y, s.height()) * s.width() + point_texels<Mode>(uv.x, s.width()));
 }
 
+/// Whether the lane sampler filters `tex` with `ss` in trilinear_samples: an R8G8B8A8_UNORM chain,
+/// minification, magnification and mips linear, both axes Wrap or both Clamp.
+inline bool lane_trilinear(TextureView tex, const SamplerState& ss) noexcept {
+    return tex.bound() && tex.levels()[0].format() == raster::Format::R8G8B8A8_UNORM &&
+           filter_min_linear(ss.filter) && filter_mag_linear(ss.filter) && filter_mip_linear(ss.filter) &&
+           ss.address_u == ss.address_v &&
+           (ss.address_u == TextureAddressMode::Wrap || ss.address_u == TextureAddressMode::Clamp);
+}
+
+/// Trilinear samples for N lanes of an R8G8B8A8_UNORM chain in address mode Mode on both axes,
+/// each lane at its own LOD (bias and clamps applied): texture.cpp's sample kernel in vector form
+/// (spec 7.18.6, 7.18.8, 7.18.10: the same operations in the same order, so the same bits), with
+/// the four texels of each level gathered per lane.
+template <TextureAddressMode Mode, int N>
+inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, Lanes<N>>& uv, Lanes<N> lod) noexcept {
+    static_assert(Mode == TextureAddressMode::Clamp || Mode == TextureAddressMode::Wrap);
+    using F = Lanes<N>;
+    using Ints = typename LaneMask<N>::Vector;
+    using Floats = typename F::Vector;
+    const auto to_float = [](Ints i) { return F(__builtin_convertvector(i, Floats)); };
+    const auto floor_small = [&](F x) {  // floor of |x| < 2^23, by truncation
+        const Ints t = __builtin_convertvector(x.v, Ints);
+        return t + (__builtin_convertvector(t, Floats) > x.v);  // -1 where truncation rounded up
+    };
+    // Mip selection (sample_at_lod): level 0 alone when magnifying (lod <= 0) or at one level;
+    // at or past the last level, the last alone; else floor(lod) and the next, by frac(lod).
+    const std::span<const raster::Surface> levels = tex.levels();
+    const int last = int(levels.size()) - 1;
+    const LaneMask<N> between = (lod > 0.0f) & (lod < float(last));
+    const Ints whole = __builtin_convertvector(select(between, lod, F(0.0f)).v, Ints);  // lod > 0: int() is floor()
+    const Ints level_a = last == 0 ? Ints{} : (((lod >= float(last)) & (lod > 0.0f)).v ? Ints{} + last : whole);
+    const F w1 = select(between, lod - to_float(whole), F(0.0f));
+    const Ints level_b = level_a - (w1 != F(0.0f)).v;  // the next level where it is blended (true is -1)
+    // Range reduction (spec 7.18.6), as reduce_range and wrap4.
+    LaneVec<2, F> r;
+    for (int c = 0; c < 2; ++c) {
+        const F u = uv[c];
+        if constexpr (Mode == TextureAddressMode::Clamp) {
+            r[c] = select(u <= -10.0f, F(-10.0f), select(u >= 10.0f, F(10.0f), u));  // NaN stays NaN
+        } else {
+            const LaneMask<N> small = select(u < 0.0f, -u, u) < 8388608.0f;
+            r[c] = u - select(small, to_float(floor_small(select(small, u, F(0.0f)))), u);
+        }
+    }
+    // The levels' texels, sizes and addresses, lane by lane.
+    std::int32_t la[N], lb[N], size[4][N];
+    const std::byte* base[2][N];
+    std::memcpy(la, &level_a, sizeof la);
+    std::memcpy(lb, &level_b, sizeof lb);
+    for (int i = 0; i < N; ++i) {
+        const raster::Surface& a = levels[std::size_t(la[i])];
+        const raster::Surface& b = levels[std::size_t(lb[i])];
+        size[0][i] = a.width();
+        size[1][i] = a.height();
+        size[2][i] = b.width();
+        size[3][i] = b.height();
+        base[0][i] = a.bytes().data();
+        base[1][i] = b.bytes().data();
+    }
+    // One level's bilinear filter (spec 7.18.8, LevelFilter::bilinear): texels floor(s) and
+    // floor(s) + 1 of s = u * size - 0.5, weighted 1 - frac(s) and frac(s).
+    const auto bilinear = [&](int l) {
+        Ints n[2], t[2], t1[2];
+        F frac[2];
+        for (int c = 0; c < 2; ++c) {
+            std::memcpy(&n[c], size[2 * l + c], sizeof n[c]);
+            F s = r[c] * to_float(n[c]) - 0.5f;
+            s = select(s != s, F(0.0f), s);  // NaN -> 0 (spec 3.2.4.1)
+            t[c] = floor_small(s);
+            frac[c] = s - to_float(t[c]);
+            if constexpr (Mode == TextureAddressMode::Wrap) {  // u in [0, 1]: t in [-1, n - 1]
+                t1[c] = t[c] + 1 == n[c] ? Ints{} : t[c] + 1;
+                t[c] = t[c] < 0 ? n[c] - 1 : t[c];
+            } else {
+                t1[c] = t[c] + 1 < 0 ? Ints{} : (t[c] + 1 >= n[c] ? n[c] - 1 : t[c] + 1);
+                t[c] = t[c] < 0 ? Ints{} : (t[c] >= n[c] ? n[c] - 1 : t[c]);
+            }
+        }
+        const F wu0 = 1.0f - frac[0], wv0 = 1.0f - frac[1], wu1 = frac[0], wv1 = frac[1];
+        const F weight[4] = {wu0 * wv0, wu0 * wv1, wu1 * wv0, wu1 * wv1};  // (x0,y0) (x0,y1) (x1,y0) (x1,y1)
+        const Ints index[4] = {t[1] * n[0] + t[0], t1[1] * n[0] + t[0], t[1] * n[0] + t1[0], t1[1] * n[0] + t1[0]};
+        LaneVec<4, F> out;
+        for (int k = 0; k < 4; ++k) {
+            std::int32_t at[N], word[N];
+            std::memcpy(at, &index[k], sizeof at);
+            for (int i = 0; i < N; ++i) std::memcpy(&word[i], base[l][i] + std::size_t(at[i]) * 4, 4);
+            Ints w;
+            std::memcpy(&w, word, sizeof w);
+            for (int c = 0; c < 4; ++c) {  // unorm8_to_float, then the weighted sum in the kernel's order
+                const F texel = to_float((w >> (8 * c)) & 255) * (1.0f / 255.0f);
+                out[c] = k == 0 ? texel * weight[0] : out[c] + texel * weight[k];
+            }
+        }
+        return out;
+    };
+    const LaneVec<4, F> a = bilinear(0);
+    if (!any(w1 != F(0.0f))) return a;
+    const LaneVec<4, F> b = bilinear(1);
+    LaneVec<4, F> out;
+    const LaneMask<N> blend = w1 != F(0.0f);
+    for (int c = 0; c < 4; ++c) out[c] = select(blend, a[c] * (1.0f - w1) + b[c] * w1, a[c]);
+    return out;
+}
+
 template <class Derived>
 template <int N>
 inline LaneVec<4, Lanes<N>> TextureMethods<Derived>::SampleLevel(const SamplerState& sampler,
@@ -505,6 +609,16 @@ inline LaneVec<4, Lanes<N>> TextureMethods<Derived>::Sample(const SamplerState& 
             set_lane(out, i, sample_lod(tex, sampler, lane(uv, i), 0.0f));
         }
         return out;
+    }
+    if (lane_trilinear(tex, sampler)) {  // the LOD lane by lane (libm's log2, as one lane), the filter in vector form
+        Lanes<N> lod(0.0f);
+        for (unsigned m = live_lanes & ((1u << N) - 1u); m; m &= m - 1) {
+            const int i = __builtin_ctz(m);
+            lod[i] = bias_and_clamp_lod(lod_from_gradients(lane(ddx_uv, i), lane(ddy_uv, i), tex.width(), tex.height()),
+                                        sampler);
+        }
+        if (sampler.address_u == TextureAddressMode::Wrap) return trilinear_samples<TextureAddressMode::Wrap, N>(tex, uv, lod);
+        return trilinear_samples<TextureAddressMode::Clamp, N>(tex, uv, lod);
     }
     LaneVec<4, Lanes<N>> out(0.0f);
     for (unsigned m = live_lanes & ((1u << N) - 1u); m; m &= m - 1) {
