@@ -103,6 +103,8 @@ TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sam
     const auto format = GENERATE(raster::Format::R32G32B32A32_FLOAT, raster::Format::R8G8B8A8_UNORM,
                                  raster::Format::R32_FLOAT, raster::Format::D32_FLOAT, raster::Format::R8_UNORM);
     INFO("format " << raster::format_name(format));
+    // Derivatives up to 0.3 reach LODs between the levels; up to 8, past the last level too.
+    const float spread = GENERATE(0.3f, 8.0f);
     const raster::Surface level = pattern(13, 7, format);
     pipeline::Texture2D mipped(pattern(16, 16, format == raster::Format::D32_FLOAT ? raster::Format::R32_FLOAT : format));
     mipped.generate_mips();
@@ -118,10 +120,10 @@ TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sam
                 for (int i = 0; i < N; ++i) {
                     uv.x[i] = f.next(-1.5f, 2.5f);
                     uv.y[i] = i == 3 ? std::numeric_limits<float>::quiet_NaN() : f.next(-1.5f, 2.5f);
-                    dx.x[i] = f.next(-0.3f, 0.3f);
-                    dx.y[i] = f.next(-0.3f, 0.3f);
-                    dy.x[i] = f.next(-0.3f, 0.3f);
-                    dy.y[i] = f.next(-0.3f, 0.3f);
+                    dx.x[i] = f.next(-spread, spread);
+                    dx.y[i] = f.next(-spread, spread);
+                    dy.x[i] = f.next(-spread, spread);
+                    dy.y[i] = f.next(-spread, spread);
                 }
                 const LaneVec<4, Lanes<N>> level_samples = view.SampleLevel(sampler, uv, 0.0f);
                 const LaneVec<4, Lanes<N>> grad_samples = view.Sample(sampler, uv, dx, dy);
