@@ -15,6 +15,18 @@ inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderT
     for (const std::uint32_t index : indices) {
         const raster::PrimitiveSetup& prim = primitives[index];
         const float* planes = setup.planes(prim);
+        if (prim.kind == raster::PrimitiveKind::Triangle && depth) {
+            // Rows of eight: no helpers are needed, and a row's depths are one load and store.
+            const Lanes<8> z0(planes[0]), dz1(planes[1]), dz2(planes[2]);
+            raster::rasterize_rows(prim, rect, [&](const raster::RowFragment& f) {
+                Lanes<8> l1, l2;
+                std::memcpy(&l1, f.l1.data(), sizeof l1);
+                std::memcpy(&l2, f.l2.data(), sizeof l2);
+                // eval_plane_quad's sum, in its order: the same bits.
+                passed += unsigned(__builtin_popcount(depth.test_row(f.x, f.y, z0 + l1 * dz1 + l2 * dz2, f.mask)));
+            });
+            continue;
+        }
         raster::rasterize(prim, rect, [&](const raster::QuadFragment& q) {
             const unsigned mask = depth ? depth.test_quad(q.x, q.y, detail::eval_plane_quad(planes, 0, q), q.mask) : q.mask;
             passed += unsigned(__builtin_popcount(mask));

@@ -66,7 +66,7 @@ struct TileDepth {
     /// (only theirs: a quad's other lanes may lie outside the tile, another thread's). Four lanes
     /// at once, the same bits as raster::compare lane by lane.
     unsigned test_quad(int x, int y, Lanes<4> z, unsigned mask) const {
-        const Lanes<4> d = select(z < min_depth, Lanes<4>(min_depth), select(z > max_depth, Lanes<4>(max_depth), z));
+        const Lanes<4> d = clamped(z);
         Lanes<4> old;
         if (x + 1 < target->width() && y + 1 < target->height()) {
             // Two 8-byte loads straight into the vector: a 16-byte load of two 8-byte stores to
@@ -81,18 +81,7 @@ struct TileDepth {
                 old[lane] = mask & (1u << lane) ? target->load_depth(x + (lane & 1), y + (lane >> 1)) : 0.0f;
             }
         }
-        unsigned pass = 0;
-        switch (func) {
-        case raster::Comparison::Never: pass = 0; break;
-        case raster::Comparison::Less: pass = (d < old).bits(); break;
-        case raster::Comparison::Equal: pass = (d == old).bits(); break;
-        case raster::Comparison::LessEqual: pass = (d <= old).bits(); break;
-        case raster::Comparison::Greater: pass = (d > old).bits(); break;
-        case raster::Comparison::NotEqual: pass = (d != old).bits(); break;
-        case raster::Comparison::GreaterEqual: pass = (d >= old).bits(); break;
-        case raster::Comparison::Always: pass = 15u; break;
-        }
-        pass &= mask;
+        const unsigned pass = passes(d, old) & mask;
         if (write) {
             for (unsigned m = pass; m; m &= m - 1) {
                 const int lane = __builtin_ctz(m);
@@ -100,6 +89,52 @@ struct TileDepth {
             }
         }
         return pass;
+    }
+
+    /// test_quad for the covered pixels `mask` of eight in a row, pixel i at (x + i, y).
+    unsigned test_row(int x, int y, Lanes<8> z, unsigned mask) const {
+        const Lanes<8> d = clamped(z);
+        Lanes<8> old;
+        float* const row = reinterpret_cast<float*>(target->texel_address(x, y));
+        // Tiles are multiples of 8 wide, so the row is this tile's, this thread's, whole.
+        const bool whole = x + 8 <= target->width();
+        if (whole) {
+            std::memcpy(&old, row, sizeof old);
+        } else {  // at the target's right edge: the pixels beyond it are not covered
+            for (int i = 0; i < 8; ++i) old[i] = mask & (1u << i) ? row[i] : 0.0f;
+        }
+        const unsigned pass = passes(d, old) & mask;
+        if (write && pass) {
+            if (whole) {
+                const Lanes<8> merged = select(LaneMask<8>::from_bits(pass), d, old);
+                std::memcpy(row, &merged, sizeof merged);
+            } else {
+                for (unsigned m = pass; m; m &= m - 1) row[__builtin_ctz(m)] = d[__builtin_ctz(m)];
+            }
+        }
+        return pass;
+    }
+
+private:
+    /// Depths clamped to the viewport's range.
+    template <int N>
+    Lanes<N> clamped(Lanes<N> z) const {
+        return select(z < min_depth, Lanes<N>(min_depth), select(z > max_depth, Lanes<N>(max_depth), z));
+    }
+    /// The lanes where `d func old` holds: the same bits as raster::compare lane by lane.
+    template <int N>
+    unsigned passes(Lanes<N> d, Lanes<N> old) const {
+        switch (func) {
+        case raster::Comparison::Never: return 0;
+        case raster::Comparison::Less: return (d < old).bits();
+        case raster::Comparison::Equal: return (d == old).bits();
+        case raster::Comparison::LessEqual: return (d <= old).bits();
+        case raster::Comparison::Greater: return (d > old).bits();
+        case raster::Comparison::NotEqual: return (d != old).bits();
+        case raster::Comparison::GreaterEqual: return (d >= old).bits();
+        case raster::Comparison::Always: return (1u << N) - 1u;
+        }
+        return 0;
     }
 };
 

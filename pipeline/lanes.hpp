@@ -104,6 +104,15 @@ struct alignas(4 * N) LaneMask {  // aligned as Lanes
 #endif
     }
 
+    /// True in lane i where bit i of `bits` is set: bits()'s inverse.
+    static LaneMask from_bits(unsigned bits) {
+        std::int32_t lane[N];
+        for (int i = 0; i < N; ++i) lane[i] = (bits >> i) & 1u ? -1 : 0;
+        LaneMask m;
+        std::memcpy(&m.v, lane, sizeof lane);
+        return m;
+    }
+
 private:
     struct Array {
         std::int32_t lane[N];

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 
 #include "raster/fixed_point.hpp"
 #include "raster/primitive_setup.hpp"
@@ -113,68 +114,141 @@ std::uint64_t block_coverage(const PrimitiveSetup& s, int bx, int by, int x0, in
 
 inline constexpr int block_size = 8;
 
-template <class Sink>
-void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
-    // Blocks of 8 x 8 pixels: rejected or accepted whole from the edge functions at their corner
-    // pixels' centres (the functions are linear, so the corners bound the block), evaluated per
-    // pixel only where an edge crosses them.
+inline constexpr int blocks_per_run = 16;  ///< blocks of a row whose pixels are emitted together
+
+/// The coverage of a triangle in r, by runs of up to blocks_per_run 8 x 8 blocks along each row
+/// of blocks: emit(by, y0, y1, run, run_end, masks) with the block row at by, its rows [y0, y1)
+/// inside r (relative to by), the run's columns [run, run_end) and block_coverage's mask of
+/// each of its blocks (masks[(x - run) / 8]), for runs that cover something. Blocks are
+/// rejected or accepted whole from the edge functions at their corner pixels' centres (the
+/// functions are linear, so the corners bound the block), evaluated per pixel only where an
+/// edge crosses them.
+template <class Emit>
+void triangle_block_runs(const PrimitiveSetup& s, const Rect& r, Emit&& emit) {
     const int bx0 = r.left & ~(block_size - 1), by0 = r.top & ~(block_size - 1);
     const std::int64_t step = subpixel_one;
+    std::uint64_t masks[blocks_per_run];
     for (int by = by0; by < r.bottom; by += block_size) {
-        for (int bx = bx0; bx < r.right; bx += block_size) {
-            // The block's part inside r, relative to the block.
-            const int x0 = std::max(bx, r.left) - bx, y0 = std::max(by, r.top) - by;
-            const int x1 = std::min(bx + block_size, r.right) - bx, y1 = std::min(by + block_size, r.bottom) - by;
-            bool reject = false, accept = true;
-            for (int i = 0; i < 3 && !reject; ++i) {
-                const std::int64_t e00 = s.a[i] * pixel_centre(bx + x0) + s.b[i] * pixel_centre(by + y0) + s.c[i];
-                const std::int64_t dx = s.a[i] * step * (x1 - 1 - x0), dy = s.b[i] * step * (y1 - 1 - y0);
-                const std::int64_t lo = e00 + std::min<std::int64_t>(dx, 0) + std::min<std::int64_t>(dy, 0);
-                const std::int64_t hi = e00 + std::max<std::int64_t>(dx, 0) + std::max<std::int64_t>(dy, 0);
-                reject = hi <= s.threshold[i];
-                accept = accept && lo > s.threshold[i];
-            }
-            if (reject) continue;
-            std::uint64_t mask;
-            if (accept) {
-                const std::uint64_t row = ((1u << x1) - 1u) & ~((1u << x0) - 1u);
-                mask = 0;
-                for (int y = y0; y < y1; ++y) mask |= row << (8 * y);
-            } else {
-                mask = block_coverage(s, bx, by, x0, x1, y0, y1);
-                if (mask == 0) continue;
-            }
-            // Quads at even offsets of the block; their weights from the exact edge functions,
-            // stepped from the quad's first pixel. In doubles, which hold them exactly (below
-            // 2^53: fixed_point.hpp), so that the four lanes convert to float together; float(e)
-            // of the exact integer is the one rounding either way.
-            for (int qy = y0 & ~1; qy < y1; qy += 2) {
-                const std::int64_t py = pixel_centre(by + qy);
-                double e1 = double(s.a[1] * pixel_centre(bx + (x0 & ~1)) + s.b[1] * py + s.c[1]);
-                double e2 = double(s.a[2] * pixel_centre(bx + (x0 & ~1)) + s.b[2] * py + s.c[2]);
-                const double across1 = double(2 * step * s.a[1]), across2 = double(2 * step * s.a[2]);
-                const double lane1[4] = {0.0, double(step * s.a[1]), double(step * s.b[1]),
-                                         double(step * (s.a[1] + s.b[1]))};
-                const double lane2[4] = {0.0, double(step * s.a[2]), double(step * s.b[2]),
-                                         double(step * (s.a[2] + s.b[2]))};
-                for (int qx = x0 & ~1; qx < x1; qx += 2, e1 += across1, e2 += across2) {
-                    const unsigned qmask = unsigned((mask >> (qy * 8 + qx)) & 3u) |
-                                           unsigned((mask >> ((qy + 1) * 8 + qx)) & 3u) << 2;
-                    if (qmask == 0) continue;
-                    QuadFragment q;
-                    q.x = bx + qx;
-                    q.y = by + qy;
-                    q.mask = qmask;
-                    for (int lane = 0; lane < 4; ++lane) {
-                        q.l1[std::size_t(lane)] = float(e1 + lane1[lane]) * s.inv_area2;
-                        q.l2[std::size_t(lane)] = float(e2 + lane2[lane]) * s.inv_area2;
-                    }
-                    sink(q);
+        const int y0 = std::max(by, r.top) - by, y1 = std::min(by + block_size, r.bottom) - by;
+        for (int run = bx0; run < r.right; run += blocks_per_run * block_size) {
+            const int run_end = std::min(run + blocks_per_run * block_size, r.right);
+            bool any = false;
+            for (int bx = run, b = 0; bx < run_end; bx += block_size, ++b) {
+                // The block's part inside r, relative to the block.
+                const int x0 = std::max(bx, r.left) - bx, x1 = std::min(bx + block_size, r.right) - bx;
+                bool reject = false, accept = true;
+                for (int i = 0; i < 3 && !reject; ++i) {
+                    const std::int64_t e00 = s.a[i] * pixel_centre(bx + x0) + s.b[i] * pixel_centre(by + y0) + s.c[i];
+                    const std::int64_t dx = s.a[i] * step * (x1 - 1 - x0), dy = s.b[i] * step * (y1 - 1 - y0);
+                    const std::int64_t lo = e00 + std::min<std::int64_t>(dx, 0) + std::min<std::int64_t>(dy, 0);
+                    const std::int64_t hi = e00 + std::max<std::int64_t>(dx, 0) + std::max<std::int64_t>(dy, 0);
+                    reject = hi <= s.threshold[i];
+                    accept = accept && lo > s.threshold[i];
                 }
+                std::uint64_t mask = 0;
+                if (reject) {
+                } else if (accept) {
+                    const std::uint64_t row = ((1u << x1) - 1u) & ~((1u << x0) - 1u);
+                    for (int y = y0; y < y1; ++y) mask |= row << (8 * y);
+                } else {
+                    mask = block_coverage(s, bx, by, x0, x1, y0, y1);
+                }
+                masks[b] = mask;
+                any = any || mask != 0;
             }
+            if (any) emit(by, y0, y1, run, run_end, masks);
         }
     }
 }
+
+// Weights at pixel centres come from the exact edge functions, stepped in doubles, which hold
+// them exactly (below 2^53: fixed_point.hpp), so that lanes convert to float together; float(e)
+// of the exact integer is the one rounding either way, whichever path stepped to it.
+
+template <class Sink>
+void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
+    // A run's quads go out a row of quads at a time across the run: a large triangle reads and
+    // writes its targets' rows in long sequential stretches, which the hardware prefetcher
+    // follows (an 8 x 8 block touches eight rows a pitch apart for two cache lines each).
+    const std::int64_t step = subpixel_one;
+    const double across1 = double(2 * step * s.a[1]), across2 = double(2 * step * s.a[2]);
+    const double lane1[4] = {0.0, double(step * s.a[1]), double(step * s.b[1]), double(step * (s.a[1] + s.b[1]))};
+    const double lane2[4] = {0.0, double(step * s.a[2]), double(step * s.b[2]), double(step * (s.a[2] + s.b[2]))};
+    triangle_block_runs(s, r, [&](int by, int y0, int y1, int run, int run_end, const std::uint64_t* masks) {
+        const int qx0 = std::max(run, r.left) & ~1;
+        for (int qy = y0 & ~1; qy < y1; qy += 2) {
+            const std::int64_t py = pixel_centre(by + qy);
+            double e1 = double(s.a[1] * pixel_centre(qx0) + s.b[1] * py + s.c[1]);
+            double e2 = double(s.a[2] * pixel_centre(qx0) + s.b[2] * py + s.c[2]);
+            for (int x = qx0; x < run_end; x += 2, e1 += across1, e2 += across2) {
+                const std::uint64_t mask = masks[(x - run) / block_size];
+                const int qx = x & (block_size - 1);
+                const unsigned qmask = unsigned((mask >> (qy * 8 + qx)) & 3u) |
+                                       unsigned((mask >> ((qy + 1) * 8 + qx)) & 3u) << 2;
+                if (qmask == 0) continue;
+                QuadFragment q;
+                q.x = x;
+                q.y = by + qy;
+                q.mask = qmask;
+                for (int lane = 0; lane < 4; ++lane) {
+                    q.l1[std::size_t(lane)] = float(e1 + lane1[lane]) * s.inv_area2;
+                    q.l2[std::size_t(lane)] = float(e2 + lane2[lane]) * s.inv_area2;
+                }
+                sink(q);
+            }
+        }
+    });
+}
+
+}  // namespace detail
+
+/// Eight pixels of a row that a triangle covers: pixel i at (x + i, y), with no helpers (what
+/// needs no derivatives, a depth-only draw). The weights are those of the same pixels' quad
+/// lanes, bit for bit.
+struct RowFragment {
+    int x = 0;  ///< a multiple of 8
+    int y = 0;
+    unsigned mask = 0;  ///< bit i set where pixel i is covered
+    std::array<float, 8> l1{};  ///< weight of vertex 1 at each pixel's centre
+    std::array<float, 8> l2{};  ///< weight of vertex 2
+};
+
+/// Calls sink(const RowFragment&) for every row of an 8 x 8 block of clip that the triangle s
+/// covers (s.kind == PrimitiveKind::Triangle), in the order of rasterize's blocks.
+template <class Sink>
+void rasterize_rows(const PrimitiveSetup& s, const Rect& clip, Sink&& sink) {
+    const Rect r = intersect(s.bounds, clip);
+    if (r.empty()) return;
+    typedef double d4 __attribute__((vector_size(32)));
+    typedef float f4 __attribute__((vector_size(16)));
+    const std::int64_t step = subpixel_one;
+    const d4 left1 = d4{0, 1, 2, 3} * double(step * s.a[1]), right1 = d4{4, 5, 6, 7} * double(step * s.a[1]);
+    const d4 left2 = d4{0, 1, 2, 3} * double(step * s.a[2]), right2 = d4{4, 5, 6, 7} * double(step * s.a[2]);
+    detail::triangle_block_runs(s, r, [&](int by, int y0, int y1, int run, int run_end, const std::uint64_t* masks) {
+        for (int y = y0; y < y1; ++y) {
+            const std::int64_t py = pixel_centre(by + y);
+            for (int bx = run; bx < run_end; bx += detail::block_size) {
+                const unsigned mask = unsigned(masks[(bx - run) / detail::block_size] >> (8 * y)) & 0xffu;
+                if (mask == 0) continue;
+                RowFragment f;
+                f.x = bx;
+                f.y = by + y;
+                f.mask = mask;
+                const double e1 = double(s.a[1] * pixel_centre(bx) + s.b[1] * py + s.c[1]);
+                const double e2 = double(s.a[2] * pixel_centre(bx) + s.b[2] * py + s.c[2]);
+                const f4 l1[2] = {__builtin_convertvector(left1 + e1, f4) * s.inv_area2,
+                                  __builtin_convertvector(right1 + e1, f4) * s.inv_area2};
+                const f4 l2[2] = {__builtin_convertvector(left2 + e2, f4) * s.inv_area2,
+                                  __builtin_convertvector(right2 + e2, f4) * s.inv_area2};
+                std::memcpy(f.l1.data(), l1, sizeof l1);
+                std::memcpy(f.l2.data(), l2, sizeof l2);
+                sink(f);
+            }
+        }
+    });
+}
+
+namespace detail {
 
 template <class Sink>
 void rasterize_line(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
@@ -201,7 +275,8 @@ void rasterize_line(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
 }  // namespace detail
 
 /// Calls sink(const QuadFragment&) for every quad of clip that the primitive covers: triangles
-/// block by block (8 x 8, rows of blocks), each block's quads in rows; lines along their major axis.
+/// in rows of 8 x 8 blocks, each row's quads a row of quads at a time across runs of up to 16
+/// blocks; lines along their major axis.
 /// A quad straddling two 8 x 8 blocks cannot occur: blocks and quads are aligned.
 template <class Sink>
 void rasterize(const PrimitiveSetup& s, const Rect& clip, Sink&& sink) {

@@ -92,6 +92,9 @@ TEMPLATE_TEST_CASE_SIG("Lanes: arithmetic, comparisons and select give each lane
             bits |= (x < y ? 1u : 0u) << i;
         }
         CHECK(less.bits() == bits);
+        CHECK(pipeline::LaneMask<N>::from_bits(bits).bits() == bits);
+        const pipeline::LaneMask<N> from_bits = pipeline::LaneMask<N>::from_bits(bits);
+        for (int i = 0; i < N; ++i) CHECK(from_bits[i] == less[i]);
         CHECK(pipeline::any(less) == (bits != 0));
         CHECK(pipeline::all(less) == (bits == (1u << N) - 1u));
     }

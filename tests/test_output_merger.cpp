@@ -1,9 +1,11 @@
 // The output merger: depth functions, blend factors and ops, write masks, scissor, formats.
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "raster/output_merger.hpp"
@@ -52,6 +54,55 @@ TEST_CASE("depth test with each comparison function", "[output-merger]") {
         INFO("func " << int(c.func) << " second depth " << c.second);
         CHECK(t.colour.load(3, 4) == (c.passes ? glm::vec4(0, 1, 0, 1) : glm::vec4(1, 0, 0, 1)));
         CHECK(t.depth.load_depth(3, 4) == (c.passes ? c.second : 0.5f));
+    }
+}
+
+TEST_CASE("a draw without a pixel stage tests and writes depth as the one-lane pixel stage does", "[output-merger]") {
+    // The depth-only back end (rows of eight) against the one-lane stage (per pixel), bit for
+    // bit and in its count, on overlapping perspective triangles over a target whose width is
+    // not a multiple of 8, with every comparison function.
+    struct DepthOnly {
+        test::PositionVertex vertex(const test::PositionVertex& v) const { return v; }
+    };
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> ndc(-1.6f, 1.6f), depth(0.0f, 1.0f), w(0.5f, 3.0f);
+    std::vector<test::PositionVertex> triangles;
+    for (int i = 0; i < 3 * 120; ++i) {
+        const float vw = w(rng);
+        triangles.push_back({{ndc(rng) * vw, ndc(rng) * vw, depth(rng) * vw, vw}});
+    }
+    for (const Comparison func : {Comparison::Less, Comparison::LessEqual, Comparison::Greater, Comparison::Equal,
+                                  Comparison::NotEqual, Comparison::GreaterEqual, Comparison::Always}) {
+        INFO("func " << int(func));
+        std::vector<float> depths[2];
+        std::uint64_t counted[2] = {};
+        for (const int pixel_stage : {0, 1}) {
+            raster::Surface target(203, 117, raster::Format::D32_FLOAT);
+            target.clear(glm::vec4(func == Comparison::Greater || func == Comparison::GreaterEqual ? 0.0f : 0.75f));
+            pipeline::RenderTargets targets;
+            targets.depth = &target;
+            pipeline::PipelineState state;
+            state.viewport = pipeline::full_viewport(203, 117);
+            state.rasterizer.cull = raster::CullMode::None;
+            pipeline::Renderer renderer({.threads = 2, .tile_size = 32, .lanes = 1});
+            const auto draw = [&](std::span<const test::PositionVertex> vertices) {
+                return pixel_stage ? renderer.draw(FlatShader{{1, 1, 1, 1}}, vertices, state, targets).pixels_shaded
+                                   : renderer.draw(DepthOnly{}, vertices, state, targets).pixels_shaded;
+            };
+            // The first half, then the second with func over it (Equal passes where they meet).
+            const auto all = std::span<const test::PositionVertex>(triangles);
+            draw(all.first(all.size() / 2));
+            state.depth.func = func;
+            counted[pixel_stage] = draw(func == Comparison::Equal ? all.first(all.size() / 2) : all.subspan(all.size() / 2));
+            for (int y = 0; y < 117; ++y)
+                for (int x = 0; x < 203; ++x) depths[pixel_stage].push_back(target.load_depth(x, y));
+        }
+        CHECK(counted[0] == counted[1]);
+        CHECK(counted[0] > 5000);
+        int differ = 0;
+        for (std::size_t i = 0; i < depths[0].size(); ++i)
+            differ += std::bit_cast<std::uint32_t>(depths[0][i]) != std::bit_cast<std::uint32_t>(depths[1][i]);
+        CHECK(differ == 0);
     }
 }
 

@@ -1,8 +1,10 @@
 // Triangle coverage exactly as D3D11 specifies it: 16.8 snapping, pixel centres, top-left rule.
 #include <catch2/catch.hpp>
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <random>
 #include <set>
 
@@ -10,6 +12,8 @@
 
 #include "raster_harness.hpp"
 #include "raster/fixed_point.hpp"
+#include "raster/primitive_setup.hpp"
+#include "raster/rasterize.hpp"
 
 using namespace tessera;
 using test::Coverage;
@@ -218,6 +222,55 @@ TEST_CASE("triangles straddling tile borders and the target's edge", "[raster]")
     }
     CHECK(c.total() == expected);
     CHECK(expected > 10000);
+}
+
+TEST_CASE("rows of eight cover the pixels of the quads, with the quads' weights bit for bit", "[raster]") {
+    // rasterize_rows (the depth-only path) against rasterize's quads, on random triangles of
+    // every size, clipped to tiles and to a target edge that is not a multiple of 8.
+    std::mt19937 rng(77);
+    std::uniform_real_distribution<float> coord(-40.0f, 240.0f);
+    const raster::Rect clips[] = {{0, 0, 203, 117}, {64, 0, 128, 64}, {8, 40, 16, 48}};
+    int compared = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        const auto at = [&] { return raster::ScreenVertex{coord(rng), coord(rng) * 0.5f, 0.5f, 1.0f}; };
+        const raster::ScreenVertex v0 = at(), v1 = at(), v2 = at();
+        const bool clockwise = raster::snapped_area2(v0, v1, v2) > 0;
+        for (const raster::Rect& clip : clips) {
+            const auto s = clockwise ? raster::setup_triangle(v0, v1, v2, clip, true)
+                                     : raster::setup_triangle(v0, v2, v1, clip, true);
+            if (!s) continue;
+            // Per pixel: covered, and its two weights' bits.
+            std::map<std::pair<int, int>, std::pair<float, float>> quads, rows;
+            raster::rasterize(*s, clip, [&](const raster::QuadFragment& q) {
+                for (int lane = 0; lane < 4; ++lane) {
+                    if (q.mask & (1u << lane)) {
+                        quads[{q.x + (lane & 1), q.y + (lane >> 1)}] = {q.l1[std::size_t(lane)], q.l2[std::size_t(lane)]};
+                    }
+                }
+            });
+            raster::rasterize_rows(*s, clip, [&](const raster::RowFragment& f) {
+                REQUIRE(f.x % 8 == 0);
+                REQUIRE(f.mask != 0u);
+                REQUIRE(f.mask < 256u);
+                for (int i = 0; i < 8; ++i) {
+                    if (f.mask & (1u << i)) {
+                        const bool fresh = rows.emplace(std::pair{f.x + i, f.y}, std::pair{f.l1[std::size_t(i)], f.l2[std::size_t(i)]}).second;
+                        REQUIRE(fresh);  // each pixel once
+                    }
+                }
+            });
+            INFO("trial " << trial << " clip " << clip.left << ", " << clip.top);
+            REQUIRE(rows.size() == quads.size());
+            for (const auto& [pixel, weights] : quads) {
+                const auto it = rows.find(pixel);
+                REQUIRE(it != rows.end());
+                CHECK(std::bit_cast<std::uint32_t>(it->second.first) == std::bit_cast<std::uint32_t>(weights.first));
+                CHECK(std::bit_cast<std::uint32_t>(it->second.second) == std::bit_cast<std::uint32_t>(weights.second));
+            }
+            compared += int(quads.size());
+        }
+    }
+    CHECK(compared > 100000);
 }
 
 TEST_CASE("points cover the one pixel whose centre lies in their square", "[raster]") {
