@@ -221,6 +221,10 @@ void rasterize_rows(const PrimitiveSetup& s, const Rect& clip, Sink&& sink) {
     if (r.empty()) return;
     typedef double d4 __attribute__((vector_size(32)));
     typedef float f4 __attribute__((vector_size(16)));
+    typedef float f8 __attribute__((vector_size(32)));
+    // The eight weights joined in registers and stored at once: the sink's 32-byte load of two
+    // 16-byte stores would miss store-to-load forwarding, a stall per row.
+    const auto join = [](f4 low, f4 high) { return __builtin_shufflevector(low, high, 0, 1, 2, 3, 4, 5, 6, 7); };
     const std::int64_t step = subpixel_one;
     const d4 left1 = d4{0, 1, 2, 3} * double(step * s.a[1]), right1 = d4{4, 5, 6, 7} * double(step * s.a[1]);
     const d4 left2 = d4{0, 1, 2, 3} * double(step * s.a[2]), right2 = d4{4, 5, 6, 7} * double(step * s.a[2]);
@@ -236,12 +240,12 @@ void rasterize_rows(const PrimitiveSetup& s, const Rect& clip, Sink&& sink) {
                 f.mask = mask;
                 const double e1 = double(s.a[1] * pixel_centre(bx) + s.b[1] * py + s.c[1]);
                 const double e2 = double(s.a[2] * pixel_centre(bx) + s.b[2] * py + s.c[2]);
-                const f4 l1[2] = {__builtin_convertvector(left1 + e1, f4) * s.inv_area2,
-                                  __builtin_convertvector(right1 + e1, f4) * s.inv_area2};
-                const f4 l2[2] = {__builtin_convertvector(left2 + e2, f4) * s.inv_area2,
-                                  __builtin_convertvector(right2 + e2, f4) * s.inv_area2};
-                std::memcpy(f.l1.data(), l1, sizeof l1);
-                std::memcpy(f.l2.data(), l2, sizeof l2);
+                const f8 l1 = join(__builtin_convertvector(left1 + e1, f4), __builtin_convertvector(right1 + e1, f4)) *
+                              s.inv_area2;
+                const f8 l2 = join(__builtin_convertvector(left2 + e2, f4), __builtin_convertvector(right2 + e2, f4)) *
+                              s.inv_area2;
+                std::memcpy(f.l1.data(), &l1, sizeof l1);
+                std::memcpy(f.l2.data(), &l2, sizeof l2);
                 sink(f);
             }
         }
