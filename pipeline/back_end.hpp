@@ -142,6 +142,21 @@ inline void TileDepth::prefetch(const raster::Rect& rect) const {
     if (target) prefetch_rect(*target, rect);
 }
 
+/// N lanes from the quads' four-lane parts, joined in registers: an N-wide load of memory
+/// written four lanes at a time would miss store-to-load forwarding, a stall per load.
+template <int N>
+Lanes<N> join_quads(const Lanes<4>* parts) {
+    const auto pair = [](Lanes<4> a, Lanes<4> b) { return __builtin_shufflevector(a.v, b.v, 0, 1, 2, 3, 4, 5, 6, 7); };
+    if constexpr (N == 4) {
+        return parts[0];
+    } else if constexpr (N == 8) {
+        return Lanes<8>(pair(parts[0], parts[1]));
+    } else {
+        return Lanes<16>(__builtin_shufflevector(pair(parts[0], parts[1]), pair(parts[2], parts[3]), 0, 1, 2, 3, 4, 5,
+                                                 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+    }
+}
+
 /// The four lanes of plane `plane` (a + b l1 + c l2) of `planes` at a quad's barycentrics.
 inline Lanes<4> eval_plane_quad(const float* planes, int plane, const raster::QuadFragment& q) {
     Lanes<4> l1, l2;
@@ -361,19 +376,25 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
     int count = 0;
     int qx[quads], qy[quads];
     unsigned mask = 0;
-    alignas(64) float l1[N], l2[N];
+    Lanes<4> l1[quads], l2[quads];
     for (const std::uint32_t index : indices) {
         const raster::PrimitiveSetup& prim = primitives[index];
         const float* planes = setup.planes(prim);
         const auto flush = [&] {
             // Lanes of the missing quads repeat the first quad's, with no coverage: finite values.
-            for (int i = count * 4; i < N; ++i) {
-                l1[i] = l1[i & 3];
-                l2[i] = l2[i & 3];
+            Lanes<4> xs[quads], ys[quads];
+            for (int q = 0; q < quads; ++q) {
+                const int from = q < count ? q : 0;
+                if (q >= count) {
+                    l1[q] = l1[0];
+                    l2[q] = l2[0];
+                }
+                const float x0 = float(qx[from]) + 0.5f, x1 = float(qx[from] + 1) + 0.5f;
+                const float y0 = float(qy[from]) + 0.5f, y1 = float(qy[from] + 1) + 0.5f;
+                xs[q] = Lanes<4>(Lanes<4>::Vector{x0, x1, x0, x1});
+                ys[q] = Lanes<4>(Lanes<4>::Vector{y0, y0, y1, y1});
             }
-            F b1, b2;
-            std::memcpy(&b1, l1, sizeof b1);
-            std::memcpy(&b2, l2, sizeof b2);
+            const F b1 = detail::join_quads<N>(l1), b2 = detail::join_quads<N>(l2);
             const auto eval = [&](int plane) {
                 const float* p = planes + plane * 3;
                 return F(p[0]) + b1 * p[1] + b2 * p[2];
@@ -383,11 +404,8 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
             F* const across = std::launder(reinterpret_cast<F*>(&in));
             // Affine: 1 / w is the constant plane[3] (its steps are 0), the same bits as evaluated.
             const F w = prim.affine ? F(1.0f / planes[3]) : F(1.0f) / eval(1);
-            for (int i = 0; i < N; ++i) {
-                const int q = i < count * 4 ? i >> 2 : 0;
-                across[0][i] = float(qx[q] + (i & 1)) + 0.5f;
-                across[1][i] = float(qy[q] + ((i >> 1) & 1)) + 0.5f;
-            }
+            across[0] = detail::join_quads<N>(xs);
+            across[1] = detail::join_quads<N>(ys);
             across[2] = eval(0);
             across[3] = w;
             if (prim.affine) {  // its w all equal: no divide (SetupBuffer)
@@ -446,10 +464,8 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
             qx[count] = q.x;
             qy[count] = q.y;
             mask |= m << (4 * count);
-            for (int lane = 0; lane < 4; ++lane) {
-                l1[4 * count + lane] = q.l1[std::size_t(lane)];
-                l2[4 * count + lane] = q.l2[std::size_t(lane)];
-            }
+            std::memcpy(&l1[count], q.l1.data(), sizeof l1[count]);
+            std::memcpy(&l2[count], q.l2.data(), sizeof l2[count]);
             if (++count == quads) flush();
         });
         if (count > 0) flush();

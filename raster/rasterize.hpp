@@ -163,7 +163,12 @@ void triangle_block_runs(const PrimitiveSetup& s, const Rect& r, Emit&& emit) {
 
 // Weights at pixel centres come from the exact edge functions, stepped in doubles, which hold
 // them exactly (below 2^53: fixed_point.hpp), so that lanes convert to float together; float(e)
-// of the exact integer is the one rounding either way, whichever path stepped to it.
+// of the exact integer is the one rounding either way, whichever path stepped to it. The lanes
+// are computed in vector registers and stored whole: a sink's vector load of lane-by-lane
+// stores would miss store-to-load forwarding, a stall per fragment.
+typedef double weights_d4 __attribute__((vector_size(32)));
+typedef float weights_f4 __attribute__((vector_size(16)));
+typedef float weights_f8 __attribute__((vector_size(32)));
 
 template <class Sink>
 void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
@@ -172,8 +177,8 @@ void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
     // follows (an 8 x 8 block touches eight rows a pitch apart for two cache lines each).
     const std::int64_t step = subpixel_one;
     const double across1 = double(2 * step * s.a[1]), across2 = double(2 * step * s.a[2]);
-    const double lane1[4] = {0.0, double(step * s.a[1]), double(step * s.b[1]), double(step * (s.a[1] + s.b[1]))};
-    const double lane2[4] = {0.0, double(step * s.a[2]), double(step * s.b[2]), double(step * (s.a[2] + s.b[2]))};
+    const weights_d4 lane1 = {0.0, double(step * s.a[1]), double(step * s.b[1]), double(step * (s.a[1] + s.b[1]))};
+    const weights_d4 lane2 = {0.0, double(step * s.a[2]), double(step * s.b[2]), double(step * (s.a[2] + s.b[2]))};
     triangle_block_runs(s, r, [&](int by, int y0, int y1, int run, int run_end, const std::uint64_t* masks) {
         const int qx0 = std::max(run, r.left) & ~1;
         for (int qy = y0 & ~1; qy < y1; qy += 2) {
@@ -190,10 +195,10 @@ void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
                 q.x = x;
                 q.y = by + qy;
                 q.mask = qmask;
-                for (int lane = 0; lane < 4; ++lane) {
-                    q.l1[std::size_t(lane)] = float(e1 + lane1[lane]) * s.inv_area2;
-                    q.l2[std::size_t(lane)] = float(e2 + lane2[lane]) * s.inv_area2;
-                }
+                const weights_f4 l1 = __builtin_convertvector(lane1 + e1, weights_f4) * s.inv_area2;
+                const weights_f4 l2 = __builtin_convertvector(lane2 + e2, weights_f4) * s.inv_area2;
+                std::memcpy(q.l1.data(), &l1, sizeof l1);
+                std::memcpy(q.l2.data(), &l2, sizeof l2);
                 sink(q);
             }
         }
@@ -219,11 +224,10 @@ template <class Sink>
 void rasterize_rows(const PrimitiveSetup& s, const Rect& clip, Sink&& sink) {
     const Rect r = intersect(s.bounds, clip);
     if (r.empty()) return;
-    typedef double d4 __attribute__((vector_size(32)));
-    typedef float f4 __attribute__((vector_size(16)));
-    typedef float f8 __attribute__((vector_size(32)));
-    // The eight weights joined in registers and stored at once: the sink's 32-byte load of two
-    // 16-byte stores would miss store-to-load forwarding, a stall per row.
+    using d4 = detail::weights_d4;
+    using f4 = detail::weights_f4;
+    using f8 = detail::weights_f8;
+    // The two halves joined in registers (detail's note on stores).
     const auto join = [](f4 low, f4 high) { return __builtin_shufflevector(low, high, 0, 1, 2, 3, 4, 5, 6, 7); };
     const std::int64_t step = subpixel_one;
     const d4 left1 = d4{0, 1, 2, 3} * double(step * s.a[1]), right1 = d4{4, 5, 6, 7} * double(step * s.a[1]);
