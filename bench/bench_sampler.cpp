@@ -201,14 +201,10 @@ void run(benchmark::State& st, int lanes, const std::vector<Query<float>>& queri
 /// SampleCmpLevelZero over F: the texture's own lane form where it has one, else lane by lane.
 template <class F>
 F compare_level_zero(const pipeline::TextureView& v, const pipeline::SamplerState& s, const pipeline::Vec2<F>& uv, F ref) {
-    if constexpr (std::is_same_v<F, float> || requires {
-                      { v.SampleCmpLevelZero(s, uv, ref) } -> std::same_as<F>;
-                  }) {
+    if constexpr (std::is_same_v<F, float>) {
         return v.SampleCmpLevelZero(s, uv, ref);
-    } else {
-        F r;
-        for (int i = 0; i < F::size; ++i) r[i] = v.SampleCmpLevelZero(s, pipeline::lane(uv, i), ref[i]);
-        return r;
+    } else {  // every lane active
+        return v.SampleCmpLevelZero(s, uv, ref, pipeline::LaneMask<F::size>::from_bits(~0u));
     }
 }
 

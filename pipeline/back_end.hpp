@@ -81,7 +81,7 @@ struct TileDepth {
                 old[lane] = mask & (1u << lane) ? target->load_depth(x + (lane & 1), y + (lane >> 1)) : 0.0f;
             }
         }
-        const unsigned pass = passes(d, old) & mask;
+        const unsigned pass = compare_bits(func, d, old) & mask;
         if (write) {
             for (unsigned m = pass; m; m &= m - 1) {
                 const int lane = __builtin_ctz(m);
@@ -103,7 +103,7 @@ struct TileDepth {
         } else {  // at the target's right edge: the pixels beyond it are not covered
             for (int i = 0; i < 8; ++i) old[i] = mask & (1u << i) ? row[i] : 0.0f;
         }
-        const unsigned pass = passes(d, old) & mask;
+        const unsigned pass = compare_bits(func, d, old) & mask;
         if (write && pass) {
             if (whole) {
                 const Lanes<8> merged = select(LaneMask<8>::from_bits(pass), d, old);
@@ -120,21 +120,6 @@ private:
     template <int N>
     Lanes<N> clamped(Lanes<N> z) const {
         return select(z < min_depth, Lanes<N>(min_depth), select(z > max_depth, Lanes<N>(max_depth), z));
-    }
-    /// The lanes where `d func old` holds: the same bits as raster::compare lane by lane.
-    template <int N>
-    unsigned passes(Lanes<N> d, Lanes<N> old) const {
-        switch (func) {
-        case raster::Comparison::Never: return 0;
-        case raster::Comparison::Less: return (d < old).bits();
-        case raster::Comparison::Equal: return (d == old).bits();
-        case raster::Comparison::LessEqual: return (d <= old).bits();
-        case raster::Comparison::Greater: return (d > old).bits();
-        case raster::Comparison::NotEqual: return (d != old).bits();
-        case raster::Comparison::GreaterEqual: return (d >= old).bits();
-        case raster::Comparison::Always: return (1u << N) - 1u;
-        }
-        return 0;
     }
 };
 

@@ -15,6 +15,8 @@
 #include <cstring>
 #include <type_traits>
 
+#include "raster/comparison.hpp"
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -189,6 +191,23 @@ inline constexpr int lane_count = 1;
 /// N lanes.
 template <int N>
 inline constexpr int lane_count<Lanes<N>> = N;
+
+/// The lanes where `src func dst` holds, as bits: raster::compare lane by lane (a NaN passes
+/// NotEqual and Always only). The depth test's and the comparison sampler's.
+template <int N>
+inline unsigned compare_bits(raster::Comparison func, Lanes<N> src, Lanes<N> dst) {
+    switch (func) {
+    case raster::Comparison::Never: return 0;
+    case raster::Comparison::Less: return (src < dst).bits();
+    case raster::Comparison::Equal: return (src == dst).bits();
+    case raster::Comparison::LessEqual: return (src <= dst).bits();
+    case raster::Comparison::Greater: return (src > dst).bits();
+    case raster::Comparison::NotEqual: return (src != dst).bits();
+    case raster::Comparison::GreaterEqual: return (src >= dst).bits();
+    case raster::Comparison::Always: return (1u << N) - 1u;
+    }
+    return 0;
+}
 
 /// The mask type of a lane type: bool for float, LaneMask<N> for Lanes<N>.
 template <class F>

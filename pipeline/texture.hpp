@@ -466,6 +466,50 @@ inline LaneVec<4, Lanes<N>> point_samples(const raster::Surface& s, const LaneVe
     return gather_texels<N>(s, point_texels<Mode>(uv.y, s.height()) * s.width() + point_texels<Mode>(uv.x, s.width()));
 }
 
+/// Comparison samples of a one-channel float level (R32_FLOAT, D32_FLOAT) for N lanes, both
+/// axes Clamp: texture.cpp's compare kernel at one level in vector form (spec 7.18.15; the same
+/// operations in the same order, so the same bits). Point: the compare of texel floor(u size);
+/// linear: the bilinear-weighted compares of the 2 x 2 texels of s = u size - 0.5. Every lane's
+/// texels are inside the level (the clamp), whatever its coordinates.
+template <int N>
+inline Lanes<N> compare_samples_clamp(const raster::Surface& level, const LaneVec<2, Lanes<N>>& uv, Lanes<N> reference,
+                                      ComparisonFunc func, bool linear) noexcept {
+    using F = Lanes<N>;
+    using Ints = typename LaneMask<N>::Vector;
+    const float* texels = reinterpret_cast<const float*>(level.bytes().data());
+    const int width = level.width(), height = level.height();
+    const auto compare_at = [&](Ints index) {  // 1 where `reference func texel`, else 0
+        std::int32_t at[N];
+        F texel;
+        std::memcpy(at, &index, sizeof at);
+        for (int i = 0; i < N; ++i) texel[i] = texels[at[i]];
+        return select(LaneMask<N>::from_bits(compare_bits(func, reference, texel)), F(1.0f), F(0.0f));
+    };
+    if (!linear) {
+        return compare_at(point_texels<TextureAddressMode::Clamp>(uv.y, height) * width +
+                          point_texels<TextureAddressMode::Clamp>(uv.x, width));
+    }
+    Ints t0[2], t1[2];
+    F frac[2];
+    const int size[2] = {width, height};
+    for (int c = 0; c < 2; ++c) {
+        const F u = select(uv[c] <= -10.0f, F(-10.0f), select(uv[c] >= 10.0f, F(10.0f), uv[c]));  // NaN stays NaN
+        F s = u * float(size[c]) - 0.5f;
+        s = select(s != s, F(0.0f), s);  // NaN -> 0 (spec 3.2.4.1)
+        Ints t = __builtin_convertvector(s.v, Ints);
+        t += __builtin_convertvector(t, typename F::Vector) > s.v;  // floor: -1 where truncation rounded up
+        frac[c] = s - F(__builtin_convertvector(t, typename F::Vector));
+        t1[c] = t + 1 < 0 ? Ints{} : (t + 1 >= size[c] ? Ints{} + (size[c] - 1) : t + 1);
+        t0[c] = t < 0 ? Ints{} : (t >= size[c] ? Ints{} + (size[c] - 1) : t);
+    }
+    const F wu0 = 1.0f - frac[0], wv0 = 1.0f - frac[1], wu1 = frac[0], wv1 = frac[1];
+    // (x0, y0), (x0, y1), (x1, y0), (x1, y1), summed in the kernel's order.
+    F out = compare_at(t0[1] * width + t0[0]) * (wu0 * wv0);
+    out = out + compare_at(t1[1] * width + t0[0]) * (wu0 * wv1);
+    out = out + compare_at(t0[1] * width + t1[0]) * (wu1 * wv0);
+    return out + compare_at(t1[1] * width + t1[0]) * (wu1 * wv1);
+}
+
 /// Whether the lane sampler filters `tex` with `ss` in trilinear_samples: an R8G8B8A8_UNORM chain,
 /// minification, magnification and mips linear, both axes Wrap or both Clamp.
 inline bool lane_trilinear(TextureView tex, const SamplerState& ss) noexcept {
@@ -632,8 +676,21 @@ template <class Derived>
 template <int N>
 inline Lanes<N> TextureMethods<Derived>::SampleCmpLevelZero(const SamplerState& sampler, const LaneVec<2, Lanes<N>>& uv,
                                                             Lanes<N> compare_value, LaneMask<N> active) const noexcept {
+    const TextureView tex = self();
+    const unsigned lanes = active.bits() & live_lanes;
+    const float lod = bias_and_clamp_lod(0.0f, sampler);
+    const bool magnify = !(lod > 0.0f);
+    if (tex.bound() && (magnify || tex.mip_levels() == 1) && sampler.address_u == TextureAddressMode::Clamp &&
+        sampler.address_v == TextureAddressMode::Clamp &&
+        (tex.levels()[0].format() == raster::Format::R32_FLOAT || tex.levels()[0].format() == raster::Format::D32_FLOAT)) {
+        // Level 0 alone (sample_at_lod): magnified, or the only level. Float formats compare
+        // the reference unquantized.
+        const bool linear = magnify ? filter_mag_linear(sampler.filter) : filter_min_linear(sampler.filter);
+        const Lanes<N> out = compare_samples_clamp<N>(tex.levels()[0], uv, compare_value, sampler.comparison_func, linear);
+        return select(LaneMask<N>::from_bits(lanes), out, Lanes<N>(0.0f));
+    }
     Lanes<N> out(0.0f);
-    for (unsigned m = active.bits() & live_lanes; m; m &= m - 1) {
+    for (unsigned m = lanes; m; m &= m - 1) {
         const int i = __builtin_ctz(m);
         out[i] = SampleCmpLevelZero(sampler, lane(uv, i), compare_value[i]);
     }

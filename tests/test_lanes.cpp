@@ -141,6 +141,59 @@ TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sam
     }
 }
 
+TEMPLATE_TEST_CASE_SIG("Comparison sampling on lanes: each active lane is the one-lane sample, the others 0",
+                       "[lanes][texture]", ((int N), N), 4, 8, 16) {
+    // The vector kernel (Clamp, R32_FLOAT or D32_FLOAT, level 0) and the fallbacks (other
+    // address modes and formats, a mip chain read past level 0) against the one-lane call.
+    const auto format = GENERATE(raster::Format::D32_FLOAT, raster::Format::R32_FLOAT, raster::Format::R8_UNORM);
+    INFO("format " << raster::format_name(format));
+    const raster::Surface level = pattern(13, 7, format);
+    pipeline::Texture2D mipped(pattern(16, 16, format == raster::Format::D32_FLOAT ? raster::Format::R32_FLOAT : format));
+    mipped.generate_mips();
+    Floats f;
+    using pipeline::TextureAddressMode;
+    for (const auto filter : {pipeline::Filter::ComparisonMinMagMipPoint, pipeline::Filter::ComparisonMinMagMipLinear,
+                              pipeline::Filter::ComparisonMinPointMagLinearMipPoint}) {
+        for (const auto address : {TextureAddressMode::Clamp, TextureAddressMode::Wrap, TextureAddressMode::Border}) {
+            for (int func = 0; func < 8; ++func) {
+                for (const float min_lod : {-1000.0f, 1.5f}) {
+                    pipeline::SamplerState sampler;
+                    sampler.filter = filter;
+                    sampler.address_u = sampler.address_v = address;
+                    sampler.comparison_func = pipeline::ComparisonFunc(func);
+                    sampler.min_lod = min_lod;
+                    for (const pipeline::TextureView view : {pipeline::TextureView(level), pipeline::TextureView(mipped)}) {
+                        LaneVec<2, Lanes<N>> uv;
+                        Lanes<N> reference;
+                        unsigned active = 0;
+                        for (int i = 0; i < N; ++i) {
+                            uv.x[i] = i == 1 ? std::numeric_limits<float>::infinity() : f.next(-1.5f, 2.5f);
+                            uv.y[i] = i == 3 ? std::numeric_limits<float>::quiet_NaN() : f.next(-1.5f, 2.5f);
+                            // A texel's own value often (Equal, LessEqual at equality), NaN once.
+                            const raster::Surface& top = view.levels()[0];
+                            const float texel = top.load(int(f.next(0, float(top.width()) - 0.5f)),
+                                                         int(f.next(0, float(top.height()) - 0.5f))).x;
+                            reference[i] = i == 2 ? std::numeric_limits<float>::quiet_NaN()
+                                                  : (i % 3 == 0 ? texel : f.next(-0.2f, 1.2f));
+                            if (f.next(0, 1) < 0.8f) active |= 1u << i;
+                        }
+                        const Lanes<N> wide =
+                            view.SampleCmpLevelZero(sampler, uv, reference, pipeline::LaneMask<N>::from_bits(active));
+                        for (int i = 0; i < N; ++i) {
+                            INFO("filter " << int(filter) << ", address " << int(address) << ", func " << func
+                                           << ", min LOD " << min_lod << ", lane " << i);
+                            const float one = active & (1u << i)
+                                                  ? view.SampleCmpLevelZero(sampler, pipeline::lane(uv, i), reference[i])
+                                                  : 0.0f;
+                            CHECK(same_bits(wide[i], one));
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
 TEMPLATE_TEST_CASE_SIG("store_lanes writes the kept lanes as Surface::store does, and only those", "[lanes]",
                        ((int N), N), 4, 8, 16) {
     const auto format = GENERATE(raster::Format::R32G32B32A32_FLOAT, raster::Format::R8G8B8A8_UNORM,
