@@ -35,7 +35,7 @@ inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderT
     return passed;
 }
 
-// Two kernels, as the lane kernels (back_end.hpp): flatten builds the rasterizer inlined into
+// A kernel per instruction set, as the lane kernels (back_end.hpp): flatten builds the rasterizer inlined into
 // each for its instruction set (target_clones cannot be combined with flatten in Clang).
 [[gnu::flatten]] std::uint64_t depth_only_portable(const PipelineState& state, const RenderTargets& targets,
                                                    const raster::SetupBuffer& setup,
@@ -49,6 +49,13 @@ inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderT
     return depth_only_kernel(state, targets, setup, indices, rect);
 }
 
+[[gnu::target("avx512f,avx512vl,avx512bw,avx512dq,avx512cd,avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]]
+std::uint64_t depth_only_avx512(const PipelineState& state, const RenderTargets& targets,
+                                const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
+                                const raster::Rect& rect) {
+    return depth_only_kernel(state, targets, setup, indices, rect);
+}
+
 }  // namespace
 
 std::uint64_t depth_only_tile(const PipelineState& state, const RenderTargets& targets,
@@ -56,7 +63,8 @@ std::uint64_t depth_only_tile(const PipelineState& state, const RenderTargets& t
                               const raster::Rect& rect) {
 #if !defined(__SANITIZE_THREAD__)
     // The baseline's popcount is a libgcc call per quad; AVX2's compares and selects are wider.
-    static const bool avx2 = lane_width_native(LaneWidth::eight);
+    static const bool avx512 = lane_width_native(LaneWidth::sixteen), avx2 = lane_width_native(LaneWidth::eight);
+    if (avx512) return depth_only_avx512(state, targets, setup, indices, rect);
     if (avx2) return depth_only_avx2(state, targets, setup, indices, rect);
 #endif
     return depth_only_portable(state, targets, setup, indices, rect);
