@@ -212,7 +212,7 @@ void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
 /// lanes, bit for bit.
 struct RowFragment {
     int x = 0;  ///< a multiple of 8
-    int y = 0;
+    int y = 0;  ///< the row
     unsigned mask = 0;  ///< bit i set where pixel i is covered
     std::array<float, 8> l1{};  ///< weight of vertex 1 at each pixel's centre
     std::array<float, 8> l2{};  ///< weight of vertex 2
