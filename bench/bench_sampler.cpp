@@ -198,7 +198,7 @@ void run(benchmark::State& st, int lanes, const std::vector<Query<float>>& queri
                                                      benchmark::Counter::kInvert);
 }
 
-/// SampleCmpLevelZero over F: the texture's own lane form where it has one, else lane by lane.
+/// SampleCmpLevelZero over F: one lane, or the lane form with every lane active.
 template <class F>
 F compare_level_zero(const pipeline::TextureView& v, const pipeline::SamplerState& s, const pipeline::Vec2<F>& uv, F ref) {
     if constexpr (std::is_same_v<F, float>) {

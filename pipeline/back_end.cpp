@@ -35,8 +35,9 @@ inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderT
     return passed;
 }
 
-// A kernel per instruction set, as the lane kernels (back_end.hpp): flatten builds the rasterizer inlined into
-// each for its instruction set (target_clones cannot be combined with flatten in Clang).
+// A kernel per instruction set, as the lane kernels (back_end.hpp): flatten builds the
+// rasterizer inlined into each for its instruction set (target_clones cannot be combined with
+// flatten in Clang).
 [[gnu::flatten]] std::uint64_t depth_only_portable(const PipelineState& state, const RenderTargets& targets,
                                                    const raster::SetupBuffer& setup,
                                                    std::span<const std::uint32_t> indices, const raster::Rect& rect) {

@@ -382,6 +382,12 @@ inline glm::vec4 TextureMethods<Derived>::SampleLevel(const SamplerState& sample
     return sample_lod(self(), sampler, uv, bias_and_clamp_lod(lod, sampler));
 }
 
+/// reduce_range's Clamp (spec 7.18.6) for N lanes: u clamped to [-10, 10], a NaN staying NaN.
+template <int N>
+inline Lanes<N> clamp_range(Lanes<N> u) noexcept {
+    return select(u <= -10.0f, Lanes<N>(-10.0f), select(u >= 10.0f, Lanes<N>(10.0f), u));
+}
+
 /// point_texel for N lanes at once: the same steps, lane by lane, in vector form.
 template <TextureAddressMode Mode, int N>
 inline typename LaneMask<N>::Vector point_texels(Lanes<N> u, int n) noexcept {
@@ -393,7 +399,7 @@ inline typename LaneMask<N>::Vector point_texels(Lanes<N> u, int n) noexcept {
         return select(f > x, f - 1.0f, f);
     };
     if constexpr (Mode == TextureAddressMode::Clamp) {
-        u = select(u <= -10.0f, Lanes<N>(-10.0f), select(u >= 10.0f, Lanes<N>(10.0f), u));  // NaN stays NaN
+        u = clamp_range(u);
     } else {
         const Lanes<N> magnitude = select(u < 0.0f, -u, u);
         const LaneMask<N> small = magnitude < 8388608.0f;
@@ -466,6 +472,37 @@ inline LaneVec<4, Lanes<N>> point_samples(const raster::Surface& s, const LaneVe
     return gather_texels<N>(s, point_texels<Mode>(uv.y, s.height()) * s.width() + point_texels<Mode>(uv.x, s.width()));
 }
 
+/// One axis of a bilinear footprint for N lanes (spec 7.18.8, LevelFilter::bilinear): of the
+/// range-reduced coordinate r on an axis of n texels, s = r n - 0.5 (NaN taken as 0, spec
+/// 3.2.4.1), texels floor(s) and floor(s) + 1 addressed in Mode, and frac(s), the second's weight.
+template <int N>
+struct BilinearAxis {
+    typename LaneMask<N>::Vector t0, t1;  ///< the texels floor(s) and floor(s) + 1, addressed
+    Lanes<N> frac;                        ///< frac(s): the weight of t1 (t0's is 1 - frac)
+};
+
+template <TextureAddressMode Mode, int N>
+inline BilinearAxis<N> bilinear_axis(Lanes<N> r, typename LaneMask<N>::Vector n) noexcept {
+    static_assert(Mode == TextureAddressMode::Clamp || Mode == TextureAddressMode::Wrap);
+    using F = Lanes<N>;
+    using Ints = typename LaneMask<N>::Vector;
+    using Floats = typename F::Vector;
+    F s = r * F(__builtin_convertvector(n, Floats)) - 0.5f;
+    s = select(s != s, F(0.0f), s);
+    Ints t = __builtin_convertvector(s.v, Ints);
+    t += __builtin_convertvector(t, Floats) > s.v;  // floor: -1 where truncation rounded up
+    BilinearAxis<N> a;
+    a.frac = s - F(__builtin_convertvector(t, Floats));
+    if constexpr (Mode == TextureAddressMode::Wrap) {  // r in [0, 1]: t in [-1, n - 1]
+        a.t1 = t + 1 == n ? Ints{} : t + 1;
+        a.t0 = t < 0 ? n - 1 : t;
+    } else {
+        a.t1 = t + 1 < 0 ? Ints{} : (t + 1 >= n ? n - 1 : t + 1);
+        a.t0 = t < 0 ? Ints{} : (t >= n ? n - 1 : t);
+    }
+    return a;
+}
+
 /// Comparison samples of a one-channel float level (R32_FLOAT, D32_FLOAT) for N lanes, both
 /// axes Clamp: texture.cpp's compare kernel at one level in vector form (spec 7.18.15; the same
 /// operations in the same order, so the same bits). Point: the compare of texel floor(u size);
@@ -476,38 +513,23 @@ inline Lanes<N> compare_samples_clamp(const raster::Surface& level, const LaneVe
                                       ComparisonFunc func, bool linear) noexcept {
     using F = Lanes<N>;
     using Ints = typename LaneMask<N>::Vector;
-    const float* texels = reinterpret_cast<const float*>(level.bytes().data());
     const int width = level.width(), height = level.height();
     const auto compare_at = [&](Ints index) {  // 1 where `reference func texel`, else 0
-        std::int32_t at[N];
-        F texel;
-        std::memcpy(at, &index, sizeof at);
-        for (int i = 0; i < N; ++i) texel[i] = texels[at[i]];
+        const F texel = gather_texels<N>(level, index).x;
         return select(LaneMask<N>::from_bits(compare_bits(func, reference, texel)), F(1.0f), F(0.0f));
     };
     if (!linear) {
         return compare_at(point_texels<TextureAddressMode::Clamp>(uv.y, height) * width +
                           point_texels<TextureAddressMode::Clamp>(uv.x, width));
     }
-    Ints t0[2], t1[2];
-    F frac[2];
-    const int size[2] = {width, height};
-    for (int c = 0; c < 2; ++c) {
-        const F u = select(uv[c] <= -10.0f, F(-10.0f), select(uv[c] >= 10.0f, F(10.0f), uv[c]));  // NaN stays NaN
-        F s = u * float(size[c]) - 0.5f;
-        s = select(s != s, F(0.0f), s);  // NaN -> 0 (spec 3.2.4.1)
-        Ints t = __builtin_convertvector(s.v, Ints);
-        t += __builtin_convertvector(t, typename F::Vector) > s.v;  // floor: -1 where truncation rounded up
-        frac[c] = s - F(__builtin_convertvector(t, typename F::Vector));
-        t1[c] = t + 1 < 0 ? Ints{} : (t + 1 >= size[c] ? Ints{} + (size[c] - 1) : t + 1);
-        t0[c] = t < 0 ? Ints{} : (t >= size[c] ? Ints{} + (size[c] - 1) : t);
-    }
-    const F wu0 = 1.0f - frac[0], wv0 = 1.0f - frac[1], wu1 = frac[0], wv1 = frac[1];
+    const BilinearAxis<N> u = bilinear_axis<TextureAddressMode::Clamp, N>(clamp_range(uv.x), Ints{} + width);
+    const BilinearAxis<N> v = bilinear_axis<TextureAddressMode::Clamp, N>(clamp_range(uv.y), Ints{} + height);
+    const F wu0 = 1.0f - u.frac, wv0 = 1.0f - v.frac;
     // (x0, y0), (x0, y1), (x1, y0), (x1, y1), summed in the kernel's order.
-    F out = compare_at(t0[1] * width + t0[0]) * (wu0 * wv0);
-    out = out + compare_at(t1[1] * width + t0[0]) * (wu0 * wv1);
-    out = out + compare_at(t0[1] * width + t1[0]) * (wu1 * wv0);
-    return out + compare_at(t1[1] * width + t1[0]) * (wu1 * wv1);
+    F out = compare_at(v.t0 * width + u.t0) * (wu0 * wv0);
+    out = out + compare_at(v.t1 * width + u.t0) * (wu0 * v.frac);
+    out = out + compare_at(v.t0 * width + u.t1) * (u.frac * wv0);
+    return out + compare_at(v.t1 * width + u.t1) * (u.frac * v.frac);
 }
 
 /// Whether the lane sampler filters `tex` with `ss` in trilinear_samples: an R8G8B8A8_UNORM chain,
@@ -548,7 +570,7 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
     for (int c = 0; c < 2; ++c) {
         const F u = uv[c];
         if constexpr (Mode == TextureAddressMode::Clamp) {
-            r[c] = select(u <= -10.0f, F(-10.0f), select(u >= 10.0f, F(10.0f), u));  // NaN stays NaN
+            r[c] = clamp_range(u);
         } else {
             const LaneMask<N> small = select(u < 0.0f, -u, u) < 8388608.0f;
             r[c] = u - select(small, to_float(floor_small(select(small, u, F(0.0f)))), u);
@@ -572,25 +594,12 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
     // One level's bilinear filter (spec 7.18.8, LevelFilter::bilinear): texels floor(s) and
     // floor(s) + 1 of s = u * size - 0.5, weighted 1 - frac(s) and frac(s).
     const auto bilinear = [&](int l) {
-        Ints n[2], t[2], t1[2];
-        F frac[2];
-        for (int c = 0; c < 2; ++c) {
-            std::memcpy(&n[c], size[2 * l + c], sizeof n[c]);
-            F s = r[c] * to_float(n[c]) - 0.5f;
-            s = select(s != s, F(0.0f), s);  // NaN -> 0 (spec 3.2.4.1)
-            t[c] = floor_small(s);
-            frac[c] = s - to_float(t[c]);
-            if constexpr (Mode == TextureAddressMode::Wrap) {  // u in [0, 1]: t in [-1, n - 1]
-                t1[c] = t[c] + 1 == n[c] ? Ints{} : t[c] + 1;
-                t[c] = t[c] < 0 ? n[c] - 1 : t[c];
-            } else {
-                t1[c] = t[c] + 1 < 0 ? Ints{} : (t[c] + 1 >= n[c] ? n[c] - 1 : t[c] + 1);
-                t[c] = t[c] < 0 ? Ints{} : (t[c] >= n[c] ? n[c] - 1 : t[c]);
-            }
-        }
-        const F wu0 = 1.0f - frac[0], wv0 = 1.0f - frac[1], wu1 = frac[0], wv1 = frac[1];
+        Ints n[2];
+        for (int c = 0; c < 2; ++c) std::memcpy(&n[c], size[2 * l + c], sizeof n[c]);
+        const BilinearAxis<N> u = bilinear_axis<Mode, N>(r[0], n[0]), v = bilinear_axis<Mode, N>(r[1], n[1]);
+        const F wu0 = 1.0f - u.frac, wv0 = 1.0f - v.frac, wu1 = u.frac, wv1 = v.frac;
         const F weight[4] = {wu0 * wv0, wu0 * wv1, wu1 * wv0, wu1 * wv1};  // (x0,y0) (x0,y1) (x1,y0) (x1,y1)
-        const Ints index[4] = {t[1] * n[0] + t[0], t1[1] * n[0] + t[0], t[1] * n[0] + t1[0], t1[1] * n[0] + t1[0]};
+        const Ints index[4] = {v.t0 * n[0] + u.t0, v.t1 * n[0] + u.t0, v.t0 * n[0] + u.t1, v.t1 * n[0] + u.t1};
         LaneVec<4, F> out;
         for (int k = 0; k < 4; ++k) {
             std::int32_t at[N], word[N];
