@@ -72,6 +72,7 @@
 #include <glm/vec4.hpp>
 
 #include "pipeline/sampler.hpp"
+#include "pipeline/lane_math.hpp"
 #include "pipeline/lanes.hpp"
 #include "raster/surface.hpp"
 
@@ -230,24 +231,42 @@ using raster::Format;
 inline float d3d_min(float a, float b) noexcept { return (a < b || b != b) ? a : b; }
 inline float d3d_max(float a, float b) noexcept { return (a > b || b != b) ? a : b; }
 
-/// Spec 7.18.11, isotropic: log2 of the larger derivative length in level-0 texels.
-/// max(sqrt(a), sqrt(b)) is sqrt(max(a, b)) (sqrt is monotonic and the squares are not
-/// negative), so one square root is taken.
-inline float lod_from_gradients(glm::vec2 ddx_uv, glm::vec2 ddy_uv, int width, int height) noexcept {
+/// d3d_min and d3d_max for N lanes.
+template <int N>
+inline Lanes<N> d3d_min(Lanes<N> a, Lanes<N> b) noexcept { return select((a < b) | (b != b), a, b); }
+template <int N>
+inline Lanes<N> d3d_max(Lanes<N> a, Lanes<N> b) noexcept { return select((a > b) | (b != b), a, b); }
+
+/// Spec 7.18.11, isotropic, for N lanes: log2 of the larger derivative length in level-0
+/// texels. log2(sqrt(m)) is log2(m) / 2 (m, a squared length, is not negative), so no square
+/// root is taken; log2 is pipeline::log2, the one written for every width, so that one lane
+/// and N give the same bits.
+template <int N>
+inline Lanes<N> lod_from_gradients(const LaneVec<2, Lanes<N>>& ddx_uv, const LaneVec<2, Lanes<N>>& ddy_uv, int width,
+                                   int height) noexcept {
     const float sw = float(width);
     const float sh = float(height);
-    const float dxu = ddx_uv.x * sw;
-    const float dxv = ddx_uv.y * sh;
-    const float dyu = ddy_uv.x * sw;
-    const float dyv = ddy_uv.y * sh;
-    const float length2_x = dxu * dxu + dxv * dxv;
-    const float length2_y = dyu * dyu + dyv * dyv;
-    return std::log2(std::sqrt(d3d_max(length2_x, length2_y)));
+    const Lanes<N> dxu = ddx_uv.x * sw;
+    const Lanes<N> dxv = ddx_uv.y * sh;
+    const Lanes<N> dyu = ddy_uv.x * sw;
+    const Lanes<N> dyv = ddy_uv.y * sh;
+    const Lanes<N> length2_x = dxu * dxu + dxv * dxv;
+    const Lanes<N> length2_y = dyu * dyu + dyv * dyv;
+    return pipeline::log2(d3d_max(length2_x, length2_y)) * 0.5f;
+}
+/// lod_from_gradients for one lane: lane 0 of the four-lane form.
+inline float lod_from_gradients(glm::vec2 ddx_uv, glm::vec2 ddy_uv, int width, int height) noexcept {
+    return lod_from_gradients<4>(LaneVec<2, Lanes<4>>(ddx_uv), LaneVec<2, Lanes<4>>(ddy_uv), width, height)[0];
 }
 
 /// Spec 7.18.11: biasedLOD = LOD + MipLODBias; max(MinLOD, min(MaxLOD, biasedLOD)).
 inline float bias_and_clamp_lod(float lod, const SamplerState& ss) noexcept {
     return d3d_max(ss.min_lod, d3d_min(ss.max_lod, lod + ss.mip_lod_bias));
+}
+/// bias_and_clamp_lod for N lanes.
+template <int N>
+inline Lanes<N> bias_and_clamp_lod(Lanes<N> lod, const SamplerState& ss) noexcept {
+    return d3d_max(Lanes<N>(ss.min_lod), d3d_min(Lanes<N>(ss.max_lod), lod + ss.mip_lod_bias));
 }
 
 /// The sampling kernels (texture.cpp): filtering of a bound chain at an LOD that already has
@@ -417,6 +436,17 @@ inline typename LaneMask<N>::Vector point_texels(Lanes<N> u, int n) noexcept {
     }
 }
 
+/// The 32-bit words at `base` + 4 index, one per lane (a gather).
+template <int N>
+inline typename LaneMask<N>::Vector gather_words(const std::byte* base, typename LaneMask<N>::Vector index) noexcept {
+    std::int32_t at[N], word[N];  // read as arrays (see LaneMask::lanes)
+    std::memcpy(at, &index, sizeof at);
+    for (int i = 0; i < N; ++i) std::memcpy(&word[i], base + std::size_t(at[i]) * 4, 4);
+    typename LaneMask<N>::Vector w;
+    std::memcpy(&w, word, sizeof w);
+    return w;
+}
+
 /// The texels of level `s` at texel indices y * width + x, one per lane (a gather), converted
 /// as Surface::load converts them: the same bits.
 template <int N>
@@ -437,10 +467,7 @@ inline LaneVec<4, Lanes<N>> gather_texels(const raster::Surface& s, typename Lan
         }
         return out;
     case raster::Format::R8G8B8A8_UNORM: {
-        std::int32_t word[N];
-        for (int i = 0; i < N; ++i) std::memcpy(&word[i], base + std::size_t(at[i]) * 4, 4);
-        Ints w;
-        std::memcpy(&w, word, sizeof w);
+        const Ints w = gather_words<N>(base, index);
         for (int c = 0; c < 4; ++c) {  // unorm8_to_float: value * (1 / 255)
             out[c] = Lanes<N>(__builtin_convertvector((w >> (8 * c)) & 255, Floats)) * (1.0f / 255.0f);
         }
@@ -576,10 +603,50 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
             r[c] = u - select(small, to_float(floor_small(select(small, u, F(0.0f)))), u);
         }
     }
-    // The levels' texels, sizes and addresses, lane by lane.
-    std::int32_t la[N], lb[N], size[4][N];
-    const std::byte* base[2][N];
+    // One level's bilinear filter (spec 7.18.8, LevelFilter::bilinear): texels floor(s) and
+    // floor(s) + 1 of s = u * size - 0.5, weighted 1 - frac(s) and frac(s). fetch(index)
+    // reads the texels' words at indices y * width + x.
+    const auto bilinear = [&](Ints width, Ints height, auto fetch) {
+        const BilinearAxis<N> u = bilinear_axis<Mode, N>(r[0], width), v = bilinear_axis<Mode, N>(r[1], height);
+        const F wu0 = 1.0f - u.frac, wv0 = 1.0f - v.frac, wu1 = u.frac, wv1 = v.frac;
+        const F weight[4] = {wu0 * wv0, wu0 * wv1, wu1 * wv0, wu1 * wv1};  // (x0,y0) (x0,y1) (x1,y0) (x1,y1)
+        const Ints index[4] = {v.t0 * width + u.t0, v.t1 * width + u.t0, v.t0 * width + u.t1, v.t1 * width + u.t1};
+        LaneVec<4, F> out;
+        for (int k = 0; k < 4; ++k) {
+            const Ints word = fetch(index[k]);
+            for (int c = 0; c < 4; ++c) {  // unorm8_to_float, then the weighted sum in the kernel's order
+                const F texel = to_float((word >> (8 * c)) & 255) * (1.0f / 255.0f);
+                out[c] = k == 0 ? texel * weight[0] : out[c] + texel * weight[k];
+            }
+        }
+        return out;
+    };
+    const LaneMask<N> blend = w1 != F(0.0f);
+    const auto mix = [&](const LaneVec<4, F>& a, const LaneVec<4, F>& b) {
+        LaneVec<4, F> out;
+        for (int c = 0; c < 4; ++c) out[c] = select(blend, a[c] * (1.0f - w1) + b[c] * w1, a[c]);
+        return out;
+    };
+    // Where every live lane reads the same level (the usual case: the LOD changes slowly across
+    // a few quads), the level's size and address are one for all lanes. The other lanes then
+    // read texels inside those levels, whatever their own LOD, and their results are not used.
+    const unsigned full = (1u << N) - 1u, live = live_lanes & full;
+    std::int32_t la[N];
     std::memcpy(la, &level_a, sizeof la);
+    const int first = la[live ? __builtin_ctz(live) : 0];
+    if ((LaneMask<N>{level_a == first}.bits() | ~live | ~full) == ~0u) {
+        const raster::Surface& a = levels[std::size_t(first)];
+        const auto one_level = [&](const raster::Surface& s) {
+            const std::byte* base = s.bytes().data();
+            return bilinear(Ints{} + s.width(), Ints{} + s.height(), [&](Ints i) { return gather_words<N>(base, i); });
+        };
+        const LaneVec<4, F> out_a = one_level(a);
+        if (!any(blend)) return out_a;
+        return mix(out_a, one_level(levels[std::size_t(first < last ? first + 1 : last)]));
+    }
+    // Else each lane's sizes and addresses.
+    std::int32_t lb[N], size[4][N];
+    const std::byte* base[2][N];
     std::memcpy(lb, &level_b, sizeof lb);
     for (int i = 0; i < N; ++i) {
         const raster::Surface& a = levels[std::size_t(la[i])];
@@ -591,36 +658,21 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
         base[0][i] = a.bytes().data();
         base[1][i] = b.bytes().data();
     }
-    // One level's bilinear filter (spec 7.18.8, LevelFilter::bilinear): texels floor(s) and
-    // floor(s) + 1 of s = u * size - 0.5, weighted 1 - frac(s) and frac(s).
-    const auto bilinear = [&](int l) {
+    const auto lane_levels = [&](int l) {
         Ints n[2];
         for (int c = 0; c < 2; ++c) std::memcpy(&n[c], size[2 * l + c], sizeof n[c]);
-        const BilinearAxis<N> u = bilinear_axis<Mode, N>(r[0], n[0]), v = bilinear_axis<Mode, N>(r[1], n[1]);
-        const F wu0 = 1.0f - u.frac, wv0 = 1.0f - v.frac, wu1 = u.frac, wv1 = v.frac;
-        const F weight[4] = {wu0 * wv0, wu0 * wv1, wu1 * wv0, wu1 * wv1};  // (x0,y0) (x0,y1) (x1,y0) (x1,y1)
-        const Ints index[4] = {v.t0 * n[0] + u.t0, v.t1 * n[0] + u.t0, v.t0 * n[0] + u.t1, v.t1 * n[0] + u.t1};
-        LaneVec<4, F> out;
-        for (int k = 0; k < 4; ++k) {
+        return bilinear(n[0], n[1], [&](Ints index) {
             std::int32_t at[N], word[N];
-            std::memcpy(at, &index[k], sizeof at);
+            std::memcpy(at, &index, sizeof at);
             for (int i = 0; i < N; ++i) std::memcpy(&word[i], base[l][i] + std::size_t(at[i]) * 4, 4);
             Ints w;
             std::memcpy(&w, word, sizeof w);
-            for (int c = 0; c < 4; ++c) {  // unorm8_to_float, then the weighted sum in the kernel's order
-                const F texel = to_float((w >> (8 * c)) & 255) * (1.0f / 255.0f);
-                out[c] = k == 0 ? texel * weight[0] : out[c] + texel * weight[k];
-            }
-        }
-        return out;
+            return w;
+        });
     };
-    const LaneVec<4, F> a = bilinear(0);
-    if (!any(w1 != F(0.0f))) return a;
-    const LaneVec<4, F> b = bilinear(1);
-    LaneVec<4, F> out;
-    const LaneMask<N> blend = w1 != F(0.0f);
-    for (int c = 0; c < 4; ++c) out[c] = select(blend, a[c] * (1.0f - w1) + b[c] * w1, a[c]);
-    return out;
+    const LaneVec<4, F> out_a = lane_levels(0);
+    if (!any(blend)) return out_a;
+    return mix(out_a, lane_levels(1));
 }
 
 template <class Derived>
@@ -663,13 +715,8 @@ inline LaneVec<4, Lanes<N>> TextureMethods<Derived>::Sample(const SamplerState& 
         }
         return out;
     }
-    if (lane_trilinear(tex, sampler)) {  // the LOD lane by lane (libm's log2, as one lane), the filter in vector form
-        Lanes<N> lod(0.0f);
-        for (unsigned m = live_lanes & ((1u << N) - 1u); m; m &= m - 1) {
-            const int i = __builtin_ctz(m);
-            lod[i] = bias_and_clamp_lod(lod_from_gradients(lane(ddx_uv, i), lane(ddy_uv, i), tex.width(), tex.height()),
-                                        sampler);
-        }
+    if (lane_trilinear(tex, sampler)) {
+        const Lanes<N> lod = bias_and_clamp_lod(lod_from_gradients(ddx_uv, ddy_uv, tex.width(), tex.height()), sampler);
         if (sampler.address_u == TextureAddressMode::Wrap) return trilinear_samples<TextureAddressMode::Wrap, N>(tex, uv, lod);
         return trilinear_samples<TextureAddressMode::Clamp, N>(tex, uv, lod);
     }

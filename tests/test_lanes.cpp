@@ -108,6 +108,12 @@ TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sam
     INFO("format " << raster::format_name(format));
     // Derivatives up to 0.3 reach LODs between the levels; up to 8, past the last level too.
     const float spread = GENERATE(0.3f, 8.0f);
+    // Derivatives per lane (lanes at different levels), or one set for every lane (one level:
+    // the trilinear filter's shared-level path), or that with the last lane far off and not
+    // live (it may not pull the others off that path, nor read outside the level).
+    const int shared = GENERATE(0, 1, 2);
+    INFO("shared derivatives " << shared);
+    const int outlier = shared == 2 ? N - 1 : -1;
     const raster::Surface level = pattern(13, 7, format);
     pipeline::Texture2D mipped(pattern(16, 16, format == raster::Format::D32_FLOAT ? raster::Format::R32_FLOAT : format));
     mipped.generate_mips();
@@ -127,10 +133,19 @@ TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sam
                     dx.y[i] = f.next(-spread, spread);
                     dy.x[i] = f.next(-spread, spread);
                     dy.y[i] = f.next(-spread, spread);
+                    if (shared > 0 && i > 0) {
+                        const float far = i == outlier ? 64.0f : 1.0f;
+                        dx.x[i] = dx.x[0] * far;
+                        dx.y[i] = dx.y[0] * far;
+                        dy.x[i] = dy.x[0] * far;
+                        dy.y[i] = dy.y[0] * far;
+                    }
                 }
+                const pipeline::ScopedLiveLanes live(outlier >= 0 ? ~(1u << outlier) : ~0u);
                 const LaneVec<4, Lanes<N>> level_samples = view.SampleLevel(sampler, uv, 0.0f);
                 const LaneVec<4, Lanes<N>> grad_samples = view.Sample(sampler, uv, dx, dy);
                 for (int i = 0; i < N; ++i) {
+                    if (i == outlier) continue;
                     INFO("filter " << int(filter) << ", address " << int(address) << ", lane " << i);
                     CHECK(same_bits(pipeline::lane(level_samples, i), view.SampleLevel(sampler, pipeline::lane(uv, i), 0.0f)));
                     CHECK(same_bits(pipeline::lane(grad_samples, i),
