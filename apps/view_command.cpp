@@ -53,6 +53,7 @@ struct ViewOptions {
     bool print_pose = false;
     bool stats = false;         ///< mean timings on stderr at exit
     std::string click;          ///< "X,Y": a scripted left click in the window after the first frame
+    bool no_preview = false;    ///< full resolution while the camera moves too
 };
 
 /// --click's "X,Y" (window pixels).
@@ -313,6 +314,11 @@ private:
     const raster::Surface* frame_ = nullptr;  ///< the FrameRenderer's back buffer, as last rendered
     scene::FrameSettings rendered_;            ///< what frame_ shows
     bool render_every_frame_ = false;          ///< also when nothing changed
+    /// While the camera moves, frames are rendered at half the window's width and height and
+    /// shown scaled up (the passes that scale with pixels take a quarter of the time); the
+    /// first frame after it stops is full size again.
+    bool preview_while_moving_ = true;
+    bool previewed_ = false;                   ///< frame_ is such a half-size frame
     bool reused_ = false;                      ///< this frame showed frame_ again
     raster::Surface composed_;     ///< the frame plus the GUI, as uploaded
     std::vector<std::uint8_t> readback_;
@@ -334,7 +340,7 @@ private:
     double last_gui_ms_ = 0.0;
 
     // Sums for --stats.
-    int frames_run_ = 0, gui_frames_ = 0, frames_rendered_ = 0;
+    int frames_run_ = 0, gui_frames_ = 0, frames_rendered_ = 0, frames_previewed_ = 0;
     double sum_frame_ms_ = 0.0, sum_render_ms_ = 0.0, sum_gui_ms_ = 0.0;
 };
 
@@ -377,6 +383,7 @@ Viewer::Viewer(const ViewOptions& options)
     settings_ = options.frame.settings();
     time_runs_ = !options.freeze_time;
     show_gui_ = !options.no_gui;
+    preview_while_moving_ = !options.no_preview;
     lanes_ = options.frame.lane_count();
     one_lane_ = lanes_ == 1;
     frame_renderer_ = std::make_unique<scene::FrameRenderer>(threads_, std::filesystem::path(), lanes_);
@@ -490,6 +497,9 @@ void Viewer::build_panel() {
     const float last = history_count_ > 0 ? frame_ms_[std::size_t((history_next_ + history_length - 1) % history_length)] : 0.0f;
     ImGui::Text("%.1f ms per frame (%.1f fps), %d x %d", double(last), last > 0.0f ? 1000.0 / double(last) : 0.0,
                 settings_.width, settings_.height);
+    if (previewed_) {
+        ImGui::Text("moving: rendered at %d x %d, shown scaled up", rendered_.width, rendered_.height);
+    }
     std::array<char, 32> overlay{};
     std::snprintf(overlay.data(), overlay.size(), "last %d frames", history_count_);
     ImGui::PlotLines("frame ms", frame_ms_.data(), history_count_ < history_length ? history_count_ : history_length,
@@ -560,6 +570,7 @@ void Viewer::build_panel() {
         }
         ImGui::TextUnformatted(reused_ ? "nothing changed: last frame shown again" : "rendered this frame");
         ImGui::Checkbox("Render every frame", &render_every_frame_);
+        ImGui::Checkbox("Half resolution while moving", &preview_while_moving_);
     }
     if (ImGui::CollapsingHeader("Camera", ImGuiTreeNodeFlags_DefaultOpen)) {
         const glm::vec3 p = settings_.camera.position();
@@ -576,8 +587,9 @@ void Viewer::build_panel() {
 void Viewer::pick(int wx, int wy) {
     int ww = 0, wh = 0;
     SDL_GetWindowSize(window_.get(), &ww, &wh);
-    const int x = ww > 0 ? int(std::floor(double(wx) * settings_.width / ww)) : wx;
-    const int y = wh > 0 ? int(std::floor(double(wy) * settings_.height / wh)) : wy;
+    // Into the frame shown, which is half size while the camera moves.
+    const int x = ww > 0 ? int(std::floor(double(wx) * rendered_.width / ww)) : wx;
+    const int y = wh > 0 ? int(std::floor(double(wy) * rendered_.height / wh)) : wy;
     try {
         history_ = scene::inspect_pixel(*frame_renderer_, rendered_, x, y);
         pick_error_.clear();
@@ -600,20 +612,28 @@ void Viewer::push_click(int x, int y) const {
     }
 }
 
-void Viewer::compose(const raster::Surface& back_buffer) {
-    if (view_ == 0 || view_image_.width < 1) {
-        std::copy(back_buffer.bytes().begin(), back_buffer.bytes().end(), composed_.bytes().begin());
-    } else {  // the view, scaled to the window (nearest texel)
-        const scene::Image8& v = view_image_;
-        for (int y = 0; y < composed_.height(); ++y) {
-            const int vy = int(std::int64_t(y) * v.height / composed_.height());
-            for (int x = 0; x < composed_.width(); ++x) {
-                const int vx = int(std::int64_t(x) * v.width / composed_.width());
-                const std::uint8_t* src = &v.pixels[(std::size_t(vy) * std::size_t(v.width) + std::size_t(vx)) * 4];
-                std::byte* dst = composed_.texel_address(x, y);
-                for (int c = 0; c < 4; ++c) dst[c] = std::byte(src[c]);
-            }
+/// An RGBA8 image of width x height (rows of `pitch` bytes) scaled to `out` (nearest texel).
+void scale_into(const std::uint8_t* pixels, int width, int height, std::size_t pitch, raster::Surface& out) {
+    for (int y = 0; y < out.height(); ++y) {
+        const int sy = int(std::int64_t(y) * height / out.height());
+        for (int x = 0; x < out.width(); ++x) {
+            const int sx = int(std::int64_t(x) * width / out.width());
+            const std::uint8_t* src = pixels + std::size_t(sy) * pitch + std::size_t(sx) * 4;
+            std::byte* dst = out.texel_address(x, y);
+            for (int c = 0; c < 4; ++c) dst[c] = std::byte(src[c]);
         }
+    }
+}
+
+void Viewer::compose(const raster::Surface& back_buffer) {
+    if (view_ != 0 && view_image_.width >= 1) {  // the view, scaled to the window
+        const scene::Image8& v = view_image_;
+        scale_into(v.pixels.data(), v.width, v.height, std::size_t(v.width) * 4, composed_);
+    } else if (back_buffer.width() == composed_.width() && back_buffer.height() == composed_.height()) {
+        std::copy(back_buffer.bytes().begin(), back_buffer.bytes().end(), composed_.bytes().begin());
+    } else {  // a half-size frame while moving
+        scale_into(reinterpret_cast<const std::uint8_t*>(back_buffer.bytes().data()), back_buffer.width(),
+                   back_buffer.height(), std::size_t(back_buffer.width()) * 4, composed_);
     }
     if (history_ && history_->width == composed_.width() && history_->height == composed_.height()) {
         draw_marker(composed_, history_->x, history_->y);
@@ -674,7 +694,9 @@ void Viewer::run() {
             history_count_ = std::min(history_count_ + 1, history_length);
         }
         const float dt = float(options_.dt > 0.0 ? options_.dt : measured);
+        const scene::Camera before = settings_.camera;
         settings_.camera.update(camera_input(), dt);
+        const bool moving = !(settings_.camera == before);
         if (time_runs_) settings_.time += dt;
 
         const int wanted_lanes = one_lane_ ? 1 : (lanes_ == 1 ? 0 : lanes_);
@@ -687,7 +709,13 @@ void Viewer::run() {
         resize_to_output();
         // A frame is rendered when anything it depends on changed; a still camera with the snow
         // frozen shows the last one again (the GUI is still drawn anew over it).
-        reused_ = frame_ && !render_every_frame_ && rendered_ == settings_ && rendered_view_ == view_;
+        // What this frame shows: the window's size, or half of it while the camera moves.
+        scene::FrameSettings wanted = settings_;
+        if (moving && preview_while_moving_ && view_ == 0) {
+            wanted.width = std::max(1, settings_.width / 2);
+            wanted.height = std::max(1, settings_.height / 2);
+        }
+        reused_ = frame_ && !render_every_frame_ && rendered_ == wanted && rendered_view_ == view_;
         if (!reused_ && view_ != 0) {
             try {
                 view_image_ = scene::render_view(*frame_renderer_, settings_, scene::BufferView(view_));
@@ -698,19 +726,21 @@ void Viewer::run() {
         }
         rendered_view_ = view_;
         if (!reused_) {
-            frame_ = &frame_renderer_->render(settings_, &stats_);
-            rendered_ = settings_;
+            frame_ = &frame_renderer_->render(wanted, &stats_);
+            rendered_ = wanted;
+            previewed_ = !(wanted.width == settings_.width && wanted.height == settings_.height);
             ++frames_rendered_;
+            frames_previewed_ += previewed_ ? 1 : 0;
             sum_render_ms_ += stats_.total_milliseconds();
         }
         const raster::Surface& back_buffer = *frame_;
-        if (back_buffer.width() != composed_.width() || back_buffer.height() != composed_.height() ||
+        if (back_buffer.width() != rendered_.width || back_buffer.height() != rendered_.height ||
             back_buffer.format() != composed_.format()) {
             throw std::logic_error("the frame renderer returned a " + std::to_string(back_buffer.width()) + " x " +
                                    std::to_string(back_buffer.height()) + " " +
                                    std::string(raster::format_name(back_buffer.format())) + " back buffer for a " +
-                                   std::to_string(composed_.width()) + " x " + std::to_string(composed_.height()) +
-                                   " R8G8B8A8_UNORM window");
+                                   std::to_string(rendered_.width) + " x " + std::to_string(rendered_.height) +
+                                   " R8G8B8A8_UNORM frame");
         }
         compose(back_buffer);
 
@@ -748,7 +778,8 @@ void Viewer::run() {
         std::cerr << std::fixed << std::setprecision(2) << "tessera view: " << frames_run_ << " frames at "
                   << settings_.width << " x " << settings_.height << ", mean frame "
                   << (frames_run_ > 1 ? sum_frame_ms_ / double(frames_run_ - 1) : 0.0) << " ms, "
-                  << frames_rendered_ << " rendered in a mean "
+                  << frames_rendered_ << " rendered (" << frames_previewed_
+                  << " at half resolution while moving) in a mean "
                   << (frames_rendered_ > 0 ? sum_render_ms_ / double(frames_rendered_) : 0.0) << " ms, GUI "
                   << (gui_frames_ > 0 ? sum_gui_ms_ / double(gui_frames_) : 0.0) << " ms ("
                   << gui_renderer_.last_stats().pixels_shaded << " GUI pixels in the last frame)\n";
@@ -801,6 +832,9 @@ void add_view_command(CLI::App& app) {
                      "A scripted left click at window pixel X,Y after the first frame (picks that pixel's history)");
     view->add_flag("--print-pose", options->print_pose, "Print the final camera pose x,y,z,yaw,pitch to stdout");
     view->add_flag("--stats", options->stats, "Print mean frame, render and GUI times to stderr at exit");
+    view->add_flag("--no-preview", options->no_preview,
+                   "Render at full resolution while the camera moves too (default: half the window's width and "
+                   "height while it moves, full size once it stops)");
     view->callback([options] { run_viewer(*options); });
 }
 

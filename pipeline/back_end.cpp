@@ -6,15 +6,14 @@ namespace {
 
 /// depth_only_tile's work, inlined into a kernel per instruction set.
 inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderTargets& targets,
-                                       const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
+                                       std::span<const raster::BinnedPrimitive> primitives,
                                        const raster::Rect& rect) {
     const detail::TileDepth depth(state, targets);
-    const auto primitives = setup.primitives();
     std::uint64_t passed = 0;
-    if (!indices.empty()) depth.prefetch(rect);
-    for (const std::uint32_t index : indices) {
-        const raster::PrimitiveSetup& prim = primitives[index];
-        const float* planes = setup.planes(prim);
+    if (!primitives.empty()) depth.prefetch(rect);
+    for (const raster::BinnedPrimitive& binned : primitives) {
+        const raster::PrimitiveSetup& prim = *binned.setup;
+        const float* planes = binned.planes;
         if (prim.kind == raster::PrimitiveKind::Triangle && depth) {
             // Rows of eight: no helpers are needed, and a row's depths are one load and store.
             const Lanes<8> z0(planes[0]), dz1(planes[1]), dz2(planes[2]);
@@ -39,36 +38,34 @@ inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderT
 // rasterizer inlined into each for its instruction set (target_clones cannot be combined with
 // flatten in Clang).
 [[gnu::flatten]] std::uint64_t depth_only_portable(const PipelineState& state, const RenderTargets& targets,
-                                                   const raster::SetupBuffer& setup,
-                                                   std::span<const std::uint32_t> indices, const raster::Rect& rect) {
-    return depth_only_kernel(state, targets, setup, indices, rect);
+                                                   std::span<const raster::BinnedPrimitive> primitives, const raster::Rect& rect) {
+    return depth_only_kernel(state, targets, primitives, rect);
 }
 
 [[gnu::target("avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]] std::uint64_t depth_only_avx2(
-    const PipelineState& state, const RenderTargets& targets, const raster::SetupBuffer& setup,
-    std::span<const std::uint32_t> indices, const raster::Rect& rect) {
-    return depth_only_kernel(state, targets, setup, indices, rect);
+    const PipelineState& state, const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives, const raster::Rect& rect) {
+    return depth_only_kernel(state, targets, primitives, rect);
 }
 
 [[gnu::target("avx512f,avx512vl,avx512bw,avx512dq,avx512cd,avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]]
 std::uint64_t depth_only_avx512(const PipelineState& state, const RenderTargets& targets,
-                                const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
+                                std::span<const raster::BinnedPrimitive> primitives,
                                 const raster::Rect& rect) {
-    return depth_only_kernel(state, targets, setup, indices, rect);
+    return depth_only_kernel(state, targets, primitives, rect);
 }
 
 }  // namespace
 
 std::uint64_t depth_only_tile(const PipelineState& state, const RenderTargets& targets,
-                              const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
+                              std::span<const raster::BinnedPrimitive> primitives,
                               const raster::Rect& rect) {
 #if !defined(__SANITIZE_THREAD__)
     // The baseline's popcount is a libgcc call per quad; AVX2's compares and selects are wider.
     static const bool avx512 = lane_width_native(LaneWidth::sixteen), avx2 = lane_width_native(LaneWidth::eight);
-    if (avx512) return depth_only_avx512(state, targets, setup, indices, rect);
-    if (avx2) return depth_only_avx2(state, targets, setup, indices, rect);
+    if (avx512) return depth_only_avx512(state, targets, primitives, rect);
+    if (avx2) return depth_only_avx2(state, targets, primitives, rect);
 #endif
-    return depth_only_portable(state, targets, setup, indices, rect);
+    return depth_only_portable(state, targets, primitives, rect);
 }
 
 }  // namespace tessera::pipeline

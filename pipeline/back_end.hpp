@@ -19,9 +19,9 @@
 #include "raster/comparison.hpp"
 #include "raster/output_merger.hpp"
 #include "raster/rasterize.hpp"
-#include "raster/setup_buffer.hpp"
 #include "raster/state.hpp"
 #include "raster/surface.hpp"
+#include "raster/tile_bins.hpp"
 
 namespace tessera::pipeline {
 
@@ -200,13 +200,13 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
 
 }  // namespace detail
 
-/// Shades the primitives `indices` of `setup` inside `rect` (one tile) with the shader's pixel
+/// Shades a tile's binned `primitives` inside `rect` (one tile) with the shader's pixel
 /// stage (depth only without one) and writes `targets`. Returns the pixels shaded (covered
 /// pixels that reached the pixel stage, or passed early depth without one). `capture`: the
 /// capture policy (pipeline/capture.hpp); NoCapture's empty hooks compile away.
 template <class Shader, class PixelIn, class Capture = NoCapture>
 std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const RenderTargets& targets,
-                         const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
+                         std::span<const raster::BinnedPrimitive> primitives,
                          const raster::Rect& rect, Capture capture = {}) {
     constexpr int stride = int(sizeof(PixelIn) / sizeof(float));
     constexpr int attribute_count = stride - 4;
@@ -215,13 +215,12 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
     constexpr bool may_discard = detail::is_optional<Result>::value;
 
     const detail::TileDepth depth(state, targets);
-    const auto primitives = setup.primitives();
     // Counted locally and added once per tile: a counter in shared memory written per pixel
     // would bounce its cache line between the threads.
     std::uint64_t pixels_shaded = 0;
-    for (const std::uint32_t index : indices) {
-        const raster::PrimitiveSetup& prim = primitives[index];
-        const float* planes = setup.planes(prim);
+    for (const raster::BinnedPrimitive& binned : primitives) {
+        const raster::PrimitiveSetup& prim = *binned.setup;
+        const float* planes = binned.planes;
         raster::rasterize(prim, rect, [&](const raster::QuadFragment& q) {
             capture.quad(q.x, q.y, q.mask, prim.primitive_id, prim.front_face);
             const Lanes<4> z = detail::eval_plane_quad(planes, 0, q);
@@ -345,7 +344,7 @@ concept HasLanePixelStage =
 template <class Shader, class PixelIn, int N>
     requires HasLanePixelStage<Shader, PixelIn, N>
 std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state, const RenderTargets& targets,
-                               const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
+                               std::span<const raster::BinnedPrimitive> primitives,
                                const raster::Rect& rect) {
     using F = Lanes<N>;
     using Wide = WidePixelIn<PixelIn, N>;
@@ -353,18 +352,17 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
     constexpr int quads = N / 4;
     constexpr bool may_discard = !std::is_same_v<typename detail::pixel_result<Shader, Wide>::type, LaneVec<4, F>>;
     const detail::TileDepth depth(state, targets);
-    const auto primitives = setup.primitives();
     std::uint64_t pixels_shaded = 0;
 
-    if (!indices.empty()) depth.prefetch(rect);
+    if (!primitives.empty()) depth.prefetch(rect);
     // The quads waiting to be shaded: positions, coverage and barycentrics per lane.
     int count = 0;
     int qx[quads], qy[quads];
     unsigned mask = 0;
     Lanes<4> l1[quads], l2[quads];
-    for (const std::uint32_t index : indices) {
-        const raster::PrimitiveSetup& prim = primitives[index];
-        const float* planes = setup.planes(prim);
+    for (const raster::BinnedPrimitive& binned : primitives) {
+        const raster::PrimitiveSetup& prim = *binned.setup;
+        const float* planes = binned.planes;
         const auto flush = [&] {
             // Lanes of the missing quads repeat the first quad's, with no coverage: finite values.
             Lanes<4> xs[quads], ys[quads];
@@ -465,31 +463,29 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
 /// shade_tile_lanes with 4 lanes, in the baseline instruction set (SSE2).
 template <class Shader, class PixelIn>
 [[gnu::flatten]] std::uint64_t shade_tile_lanes4(const Shader& shader, const PipelineState& state,
-                                                 const RenderTargets& targets, const raster::SetupBuffer& setup,
-                                                 std::span<const std::uint32_t> indices, const raster::Rect& rect) {
-    return shade_tile_lanes<Shader, PixelIn, 4>(shader, state, targets, setup, indices, rect);
+                                                 const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives, const raster::Rect& rect) {
+    return shade_tile_lanes<Shader, PixelIn, 4>(shader, state, targets, primitives, rect);
 }
 /// shade_tile_lanes with 8 lanes for AVX2.
 template <class Shader, class PixelIn>
 [[gnu::target("avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]] std::uint64_t shade_tile_lanes8_avx2(
-    const Shader& shader, const PipelineState& state, const RenderTargets& targets, const raster::SetupBuffer& setup,
-    std::span<const std::uint32_t> indices, const raster::Rect& rect) {
-    return shade_tile_lanes<Shader, PixelIn, 8>(shader, state, targets, setup, indices, rect);
+    const Shader& shader, const PipelineState& state, const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives, const raster::Rect& rect) {
+    return shade_tile_lanes<Shader, PixelIn, 8>(shader, state, targets, primitives, rect);
 }
 /// shade_tile_lanes with 16 lanes for AVX-512.
 template <class Shader, class PixelIn>
 [[gnu::target("avx512f,avx512vl,avx512bw,avx512dq,avx512cd,avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]]
 std::uint64_t shade_tile_lanes16_avx512(const Shader& shader, const PipelineState& state, const RenderTargets& targets,
-                                        const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
+                                        std::span<const raster::BinnedPrimitive> primitives,
                                         const raster::Rect& rect) {
-    return shade_tile_lanes<Shader, PixelIn, 16>(shader, state, targets, setup, indices, rect);
+    return shade_tile_lanes<Shader, PixelIn, 16>(shader, state, targets, primitives, rect);
 }
 
 /// The tile of a draw without a pixel stage: coverage and the depth test, four lanes a quad, as
 /// shade_tile does it without one (the same bits and count: the pixels that passed, or were
 /// covered with depth off). Not a template: no shader is involved (back_end.cpp).
 std::uint64_t depth_only_tile(const PipelineState& state, const RenderTargets& targets,
-                              const raster::SetupBuffer& setup, std::span<const std::uint32_t> indices,
+                              std::span<const raster::BinnedPrimitive> primitives,
                               const raster::Rect& rect);
 
 /// The lane widths the back end can run: 1 (the one-lane stage), 4, 8 and 16.
@@ -505,29 +501,28 @@ bool lane_width_native(LaneWidth width) noexcept;
 /// depth_only_tile without a pixel stage.
 template <class Shader, class PixelIn>
 std::uint64_t shade_tile_at(LaneWidth width, const Shader& shader, const PipelineState& state,
-                            const RenderTargets& targets, const raster::SetupBuffer& setup,
-                            std::span<const std::uint32_t> indices, const raster::Rect& rect) {
+                            const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives, const raster::Rect& rect) {
     if constexpr (!HasPixelStage<Shader, PixelIn>) {
-        return depth_only_tile(state, targets, setup, indices, rect);
+        return depth_only_tile(state, targets, primitives, rect);
     } else if constexpr (HasLanePixelStage<Shader, PixelIn, 4> && HasLanePixelStage<Shader, PixelIn, 8> &&
                   HasLanePixelStage<Shader, PixelIn, 16>) {
         const bool native = lane_width_native(width);
         switch (width) {
         case LaneWidth::sixteen:
 #if !defined(__SANITIZE_THREAD__)
-            if (native) return shade_tile_lanes16_avx512<Shader, PixelIn>(shader, state, targets, setup, indices, rect);
+            if (native) return shade_tile_lanes16_avx512<Shader, PixelIn>(shader, state, targets, primitives, rect);
 #endif
-            return shade_tile_lanes<Shader, PixelIn, 16>(shader, state, targets, setup, indices, rect);
+            return shade_tile_lanes<Shader, PixelIn, 16>(shader, state, targets, primitives, rect);
         case LaneWidth::eight:
 #if !defined(__SANITIZE_THREAD__)
-            if (native) return shade_tile_lanes8_avx2<Shader, PixelIn>(shader, state, targets, setup, indices, rect);
+            if (native) return shade_tile_lanes8_avx2<Shader, PixelIn>(shader, state, targets, primitives, rect);
 #endif
-            return shade_tile_lanes<Shader, PixelIn, 8>(shader, state, targets, setup, indices, rect);
-        case LaneWidth::four: return shade_tile_lanes4<Shader, PixelIn>(shader, state, targets, setup, indices, rect);
+            return shade_tile_lanes<Shader, PixelIn, 8>(shader, state, targets, primitives, rect);
+        case LaneWidth::four: return shade_tile_lanes4<Shader, PixelIn>(shader, state, targets, primitives, rect);
         case LaneWidth::one: break;
         }
     }
-    return shade_tile<Shader, PixelIn>(shader, state, targets, setup, indices, rect);
+    return shade_tile<Shader, PixelIn>(shader, state, targets, primitives, rect);
 }
 
 }  // namespace tessera::pipeline

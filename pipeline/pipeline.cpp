@@ -67,7 +67,6 @@ void Renderer::prepare_chunks(std::size_t count, int attribute_count, const rast
         chunk.counters = {};
         chunk.patches_culled = chunk.domain_points = chunk.geometry_out = 0;
     }
-    primitives_.reset(attribute_count, clip, state);
 }
 
 void Renderer::merge_chunks(std::size_t count, DrawStats& stats) {
@@ -88,8 +87,9 @@ void Renderer::merge_chunks(std::size_t count, DrawStats& stats) {
         if (f.domain_out.size() < domain_out) f.domain_out.resize(domain_out);
         if (f.emitted.size() < emitted) f.emitted.resize(emitted);
     }
-    // The chunks' primitives after one another, copied in parallel.
-    primitives_.append(count, [this](std::size_t c) -> const raster::SetupBuffer& { return chunks_[c].primitives; }, pool_);
+    // The chunks' primitives, binned where they are.
+    setup_parts_.clear();
+    for (std::size_t c = 0; c < count; ++c) setup_parts_.push_back(&chunks_[c].primitives);
     for (std::size_t c = 0; c < count; ++c) {
         const FrontEndChunk& chunk = chunks_[c];
         stats.non_finite += chunk.counters.non_finite;

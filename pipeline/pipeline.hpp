@@ -134,6 +134,7 @@ private:
 
     void prepare_chunks(std::size_t count, int attribute_count, const raster::Rect& clip,
                         const raster::RasterizerState& state);
+    /// Adds up the chunks' counts and lists their set-up primitives, in chunk order, for binning.
     void merge_chunks(std::size_t count, DrawStats& stats);
 
     template <class Shader, class PixelIn>
@@ -148,7 +149,8 @@ private:
     std::vector<std::byte> shaded_;
     std::vector<FrontEndChunk> chunks_;
     std::vector<Worker> workers_;
-    raster::SetupBuffer primitives_;
+    raster::SetupBuffer primitives_;  ///< a screen-space draw's set-up primitives
+    std::vector<const raster::SetupBuffer*> setup_parts_;  ///< what the draw bins: chunks_' or primitives_
     raster::TileBins bins_;
 };
 
@@ -233,6 +235,7 @@ DrawStats Renderer::draw_screen_space_checked(const Shader& shader, std::span<co
     if (per < 1 || per > 3) throw std::invalid_argument("screen-space primitives have 1 to 3 vertices");
     const auto [width, height] = validate_targets(targets);
     primitives_.reset(stride - 4, raster::Rect{0, 0, width, height}, state.rasterizer);
+    setup_parts_.assign(1, &primitives_);
     DrawStats stats;
     const std::size_t count = vertices.size() / std::size_t(per);
     for (std::size_t p = 0; p < count; ++p) {
@@ -266,11 +269,12 @@ DrawStats Renderer::draw_screen_space_checked(const Shader& shader, std::span<co
 template <class Shader, class PixelIn>
 void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, const RenderTargets& targets,
                            int width, int height, DrawStats& stats) {
-    stats.culled += primitives_.stats().culled;
-    const raster::SetupStats& setup = primitives_.stats();
-    stats.rasterized += setup.triangles + setup.lines + setup.points;
-
-    bins_.bin(primitives_, width, height, options_.tile_size);
+    for (const raster::SetupBuffer* part : setup_parts_) {
+        const raster::SetupStats& setup = part->stats();
+        stats.culled += setup.culled;
+        stats.rasterized += setup.triangles + setup.lines + setup.points;
+    }
+    bins_.bin(setup_parts_, width, height, options_.tile_size, &pool_);
     for (Worker& w : workers_) w.pixels_shaded = 0;
     PixelCapture* capture = capture_ && capture_->enabled ? capture_ : nullptr;
     if (capture) capture->draws.push_back({std::string(shader_name<Shader>()), targets, {}});
@@ -280,11 +284,11 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
         if (capture && capture->x >= rect.left && capture->x < rect.right && capture->y >= rect.top &&
             capture->y < rect.bottom) {
             workers_[std::size_t(worker)].pixels_shaded += shade_tile<Shader, PixelIn, RecordingCapture>(
-                shader, state, targets, primitives_, bins_.tile(int(tile)), rect, RecordingCapture{capture});
+                shader, state, targets, bins_.tile(int(tile)), rect, RecordingCapture{capture});
             return;
         }
         workers_[std::size_t(worker)].pixels_shaded +=
-            shade_tile_at<Shader, PixelIn>(lanes_, shader, state, targets, primitives_, bins_.tile(int(tile)), rect);
+            shade_tile_at<Shader, PixelIn>(lanes_, shader, state, targets, bins_.tile(int(tile)), rect);
     });
     for (const Worker& w : workers_) stats.pixels_shaded += w.pixels_shaded;
 }

@@ -16,30 +16,6 @@ void SetupBuffer::reset(int attribute_count, const Rect& clip, const RasterizerS
     stats_ = {};
 }
 
-void SetupBuffer::check_appendable(const SetupBuffer& other) const {
-    if (other.attribute_count_ != attribute_count_) {
-        throw std::invalid_argument("appending primitives of " + std::to_string(other.attribute_count_) +
-                                    " attributes to a buffer of " + std::to_string(attribute_count_));
-    }
-}
-
-void SetupBuffer::add_stats(const SetupStats& other) {
-    stats_.triangles += other.triangles;
-    stats_.lines += other.lines;
-    stats_.points += other.points;
-    stats_.culled += other.culled;
-}
-
-void SetupBuffer::copy_in(const SetupBuffer& other, const std::array<std::size_t, 2>& start) {
-    const auto offset = std::uint32_t(start[1]);
-    PrimitiveSetup* out = primitives_.data() + start[0];
-    for (PrimitiveSetup p : other.primitives_) {
-        p.attributes += offset;
-        *out++ = p;
-    }
-    std::copy(other.planes_.begin(), other.planes_.end(), planes_.begin() + std::ptrdiff_t(start[1]));
-}
-
 void SetupBuffer::push(PrimitiveSetup s, const ScreenVertex* v, const float* const* attributes, int count,
                            std::uint32_t primitive_id) {
     s.primitive_id = primitive_id;

@@ -14,13 +14,12 @@
 
 #include "raster/primitive_setup.hpp"
 #include "raster/state.hpp"
-#include "raster/thread_pool.hpp"
 
 namespace tessera::raster {
 
 namespace detail {
 /// std::allocator whose construct without a value leaves a (trivially copyable) element as it
-/// is: SetupBuffer::append grows its arrays without first zeroing what its copies then write.
+/// is: SetupBuffer grows its planes without first zeroing what setup then writes.
 template <class T>
 struct UninitializedAllocator : std::allocator<T> {
     static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
@@ -67,28 +66,6 @@ public:
     /// Sets up a point.
     void add_point(const ScreenVertex& v, const float* attributes, std::uint32_t primitive_id);
 
-    /// Appends the primitives of `count` other buffers, part(0) .. part(count - 1) (each a
-    /// `const SetupBuffer&` set up with the same attribute count), after these in that order.
-    /// The copies run in parallel on `pool`, one part per task, each into the place the parts
-    /// before it leave, so the result does not depend on the threads. Throws
-    /// std::invalid_argument, before changing anything, for a part of another attribute count.
-    template <class Part>
-    void append(std::size_t count, const Part& part, ThreadPool& pool) {
-        if (starts_.size() < count) starts_.resize(count);
-        std::size_t primitives = primitives_.size(), planes = planes_.size();
-        for (std::size_t i = 0; i < count; ++i) {
-            const SetupBuffer& p = part(i);
-            check_appendable(p);
-            starts_[i] = {primitives, planes};
-            primitives += p.primitives_.size();
-            planes += p.planes_.size();
-        }
-        primitives_.resize(primitives);
-        planes_.resize(planes);
-        for (std::size_t i = 0; i < count; ++i) add_stats(part(i).stats_);
-        pool.parallel_for(count, [&](std::size_t i, int) { copy_in(part(i), starts_[i]); });
-    }
-
     int attribute_count() const { return attribute_count_; }  ///< as given to reset()
     /// The set-up primitives in submission order.
     std::span<const PrimitiveSetup> primitives() const { return primitives_; }
@@ -99,12 +76,6 @@ public:
 private:
     void push(PrimitiveSetup setup, const ScreenVertex* v, const float* const* attributes, int count,
               std::uint32_t primitive_id);
-    /// append's steps: the check, the counts, and one part's copy to its offsets.
-    ///@{
-    void check_appendable(const SetupBuffer& other) const;
-    void add_stats(const SetupStats& other);
-    void copy_in(const SetupBuffer& other, const std::array<std::size_t, 2>& start);
-    ///@}
 
     int attribute_count_ = 0;
     Rect clip_{};
@@ -112,7 +83,6 @@ private:
     std::vector<PrimitiveSetup, detail::UninitializedAllocator<PrimitiveSetup>> primitives_;
     std::vector<float, detail::UninitializedAllocator<float>> planes_;
     SetupStats stats_{};
-    std::vector<std::array<std::size_t, 2>> starts_;  ///< append's offsets per part (primitive, plane)
 };
 
 }  // namespace tessera::raster

@@ -6,7 +6,7 @@
 
 namespace tessera::raster {
 
-void TileBins::bin(const SetupBuffer& buffer, int width, int height, int tile_size) {
+void TileBins::bin(std::span<const SetupBuffer* const> parts, int width, int height, int tile_size, ThreadPool* pool) {
     if (tile_size < 2 || tile_size % 2 != 0) {
         throw std::invalid_argument("tile size " + std::to_string(tile_size) + ": must be even and at least 2");
     }
@@ -19,14 +19,36 @@ void TileBins::bin(const SetupBuffer& buffer, int width, int height, int tile_si
     // the screen) keep every bin's capacity and a steady-state frame allocates nothing.
     const std::size_t count = std::size_t(tiles_x_) * std::size_t(tiles_y_);
     if (bins_.size() < count) bins_.resize(count);
-    for (std::size_t t = 0; t < count; ++t) bins_[t].clear();
-    const auto prims = buffer.primitives();
-    for (std::uint32_t i = 0; i < prims.size(); ++i) {
-        const Rect& r = prims[i].bounds;
-        const int tx0 = r.left / tile_size, tx1 = (r.right - 1) / tile_size;
-        const int ty0 = r.top / tile_size, ty1 = (r.bottom - 1) / tile_size;
-        for (int ty = ty0; ty <= ty1; ++ty) {
-            for (int tx = tx0; tx <= tx1; ++tx) bins_[std::size_t(ty * tiles_x_ + tx)].push_back(i);
+    // One band of rows per thread: each reads every primitive's bounds, and writes only its
+    // own rows' bins.
+    const int bands = pool ? std::min(pool->size(), tiles_y_) : 1;
+    if (bands <= 1) {
+        bin_rows(parts, 0, tiles_y_);
+        return;
+    }
+    pool->parallel_for(std::size_t(bands), [&](std::size_t b, int) {
+        bin_rows(parts, int(std::size_t(tiles_y_) * b / std::size_t(bands)),
+                 int(std::size_t(tiles_y_) * (b + 1) / std::size_t(bands)));
+    });
+}
+
+void TileBins::bin(const SetupBuffer& buffer, int width, int height, int tile_size) {
+    const SetupBuffer* const parts[1] = {&buffer};
+    bin(parts, width, height, tile_size);
+}
+
+void TileBins::bin_rows(std::span<const SetupBuffer* const> parts, int first_row, int end_row) {
+    for (int t = first_row * tiles_x_; t < end_row * tiles_x_; ++t) bins_[std::size_t(t)].clear();
+    for (const SetupBuffer* part : parts) {
+        for (const PrimitiveSetup& p : part->primitives()) {
+            const Rect& r = p.bounds;
+            const int ty0 = std::max(r.top / tile_size_, first_row), ty1 = std::min((r.bottom - 1) / tile_size_, end_row - 1);
+            if (ty0 > ty1) continue;
+            const int tx0 = r.left / tile_size_, tx1 = (r.right - 1) / tile_size_;
+            const BinnedPrimitive entry{&p, part->planes(p)};
+            for (int ty = ty0; ty <= ty1; ++ty) {
+                for (int tx = tx0; tx <= tx1; ++tx) bins_[std::size_t(ty * tiles_x_ + tx)].push_back(entry);
+            }
         }
     }
 }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "raster/thread_pool.hpp"
 #include "raster/tile_bins.hpp"
 
 using namespace tessera;
@@ -62,9 +63,12 @@ TEST_CASE("TileBins: each primitive is in exactly the tiles its bounds touch, in
         for (int t = 0; t < bins.tile_count(); ++t) {
             const auto list = bins.tile(t);
             for (std::size_t k = 0; k < list.size(); ++k) {
-                if (k > 0) CHECK(list[k - 1] < list[k]);
-                CHECK(overlaps(buffer.primitives()[list[k]].bounds, bins.tile_rect(t)));
-                ++appearances[list[k]];
+                const std::size_t index = std::size_t(list[k].setup - buffer.primitives().data());
+                REQUIRE(index < buffer.primitives().size());
+                if (k > 0) CHECK(list[k - 1].setup < list[k].setup);
+                CHECK(list[k].planes == buffer.planes(*list[k].setup));
+                CHECK(overlaps(list[k].setup->bounds, bins.tile_rect(t)));
+                ++appearances[index];
             }
         }
         // And no tile that a primitive's bounds touch lacks it.
@@ -99,4 +103,53 @@ TEST_CASE("TileBins: a tile size that is odd or below 2 is refused", "[tile-bins
     CHECK_THROWS_AS(bins.bin(empty, 8, 8, 1), std::invalid_argument);
     CHECK_THROWS_AS(bins.bin(empty, 8, 8, 33), std::invalid_argument);
     CHECK_NOTHROW(bins.bin(empty, 8, 8, 2));
+}
+
+TEST_CASE("TileBins: several parts in their order, the same bins on one thread and on a pool", "[tile-bins]") {
+    const int w = 300, h = 200;
+    // Three parts of random triangles, as the front end's chunks: each tile lists part 0's
+    // primitives that touch it, then part 1's, then part 2's, each part's in its order.
+    std::vector<raster::SetupBuffer> parts;
+    std::uint32_t state = 12345;
+    const auto next = [&] {
+        state = state * 1664525u + 1013904223u;
+        return float(state >> 8) / float(1u << 24);
+    };
+    for (int p = 0; p < 3; ++p) {
+        std::vector<std::array<raster::ScreenVertex, 3>> list;
+        for (int i = 0; i < 60; ++i) {
+            const float x = next() * w, y = next() * h, size = 4.0f + next() * 120.0f;
+            list.push_back({{{x, y, 0.5f, 1}, {x + size, y + next() * 8.0f, 0.5f, 1}, {x + next() * 8.0f, y + size, 0.5f, 1}}});
+        }
+        parts.push_back(triangles(w, h, list));
+    }
+    const raster::SetupBuffer* const pointers[3] = {&parts[0], &parts[1], &parts[2]};
+    raster::TileBins serial, pooled;
+    serial.bin(pointers, w, h, 32);
+    for (const int threads : {2, 3, 16}) {
+        INFO(threads << " threads");
+        raster::ThreadPool pool(threads);
+        pooled.bin(pointers, w, h, 32, &pool);
+        REQUIRE(pooled.tile_count() == serial.tile_count());
+        std::size_t entries = 0;
+        for (int t = 0; t < serial.tile_count(); ++t) {
+            const auto a = serial.tile(t), b = pooled.tile(t);
+            REQUIRE(a.size() == b.size());
+            for (std::size_t k = 0; k < a.size(); ++k) CHECK((a[k].setup == b[k].setup && a[k].planes == b[k].planes));
+            entries += a.size();
+            // The order: by part, then by place in the part; and exactly the primitives touching t.
+            std::size_t expected = 0;
+            for (int p = 0; p < 3; ++p) {
+                for (const raster::PrimitiveSetup& prim : parts[std::size_t(p)].primitives()) {
+                    if (!overlaps(prim.bounds, serial.tile_rect(t))) continue;
+                    REQUIRE(expected < a.size());
+                    CHECK(a[expected].setup == &prim);
+                    CHECK(a[expected].planes == parts[std::size_t(p)].planes(prim));
+                    ++expected;
+                }
+            }
+            CHECK(expected == a.size());
+        }
+        CHECK(entries > 180);  // most triangles touch more than one tile
+    }
 }

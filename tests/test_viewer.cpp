@@ -366,6 +366,58 @@ TEST_CASE("tessera view: a scripted key press moves the camera forward", "[viewe
     CHECK(differing_pixels(scene::load_png(shot, 3), scene::to_image(frames.render(settings))) > width * height / 20);
 }
 
+TEST_CASE("tessera view: while the camera moves, frames are half size and scaled up; full size once it stops",
+          "[viewer][xvfb]") {
+    const auto dir = test::temp_dir("viewer-preview");
+    const std::string common = "view --no-gui --freeze-time --no-shadows --no-dof " + size + " --camera " + pose +
+                               " --dt 0.25 --keys w:2 --stats ";
+    // Frames 0 and 1 move (W held), frames 2 and 3 do not: two half-size frames, then one full
+    // size, and the fourth shows it again.
+    const auto still = dir / "still.png";
+    const auto r = run_under_xvfb(common + "--frames 4 --screenshot '" + still.string() + "'");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.output.find("3 rendered (2 at half resolution while moving)") != std::string::npos);
+    // A moving frame: every 2 x 2 block of the window is one texel of the half-size frame.
+    const auto moving = dir / "moving.png";
+    const auto m = run_under_xvfb(common + "--frames 2 --screenshot '" + moving.string() + "'");
+    INFO(m.output);
+    REQUIRE(m.exit_code == 0);
+    CHECK(m.output.find("2 rendered (2 at half resolution while moving)") != std::string::npos);
+    const scene::Image8 blocky = scene::load_png(moving, 3);
+    REQUIRE((blocky.width == width && blocky.height == height));
+    int uneven = 0, blocks = 0;
+    for (int y = 0; y < height; y += 2) {
+        for (int x = 0; x < width; x += 2, ++blocks) {
+            const auto at = [&](int dx, int dy) {
+                return &blocky.pixels[(std::size_t(y + dy) * std::size_t(width) + std::size_t(x + dx)) * 3];
+            };
+            for (const auto [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}, std::pair{1, 1}}) {
+                if (!std::equal(at(0, 0), at(0, 0) + 3, at(dx, dy))) {
+                    ++uneven;
+                    break;
+                }
+            }
+        }
+    }
+    CHECK(uneven == 0);
+    // The still frame is not blocky: the full-size render.
+    const scene::Image8 sharp = scene::load_png(still, 3);
+    int sharp_uneven = 0;
+    for (int y = 0; y + 1 < height; y += 2) {
+        for (int x = 0; x + 1 < width; x += 2) {
+            const std::uint8_t* a = &sharp.pixels[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3];
+            sharp_uneven += std::equal(a, a + 3, a + 3) ? 0 : 1;
+        }
+    }
+    CHECK(sharp_uneven > blocks / 10);
+    // --no-preview: every frame full size.
+    const auto full = run_under_xvfb(common + "--frames 2 --no-preview");
+    INFO(full.output);
+    REQUIRE(full.exit_code == 0);
+    CHECK(full.output.find("2 rendered (0 at half resolution while moving)") != std::string::npos);
+}
+
 TEST_CASE("tessera view without a display exits non-zero and suggests render or xvfb-run", "[viewer]") {
     const auto check_message = [](const test::CommandResult& r) {
         INFO(r.output);
