@@ -366,7 +366,7 @@ TEST_CASE("tessera view: a scripted key press moves the camera forward", "[viewe
     CHECK(differing_pixels(scene::load_png(shot, 3), scene::to_image(frames.render(settings))) > width * height / 20);
 }
 
-TEST_CASE("tessera view: while the camera moves, frames are half size and scaled up; full size once it stops",
+TEST_CASE("tessera view: while the camera moves, frames are half size and scaled up, and full size once it stops",
           "[viewer][xvfb]") {
     const auto dir = test::temp_dir("viewer-preview");
     const std::string common = "view --no-gui --freeze-time --no-shadows --no-dof " + size + " --camera " + pose +
@@ -392,7 +392,7 @@ TEST_CASE("tessera view: while the camera moves, frames are half size and scaled
             const auto at = [&](int dx, int dy) {
                 return &blocky.pixels[(std::size_t(y + dy) * std::size_t(width) + std::size_t(x + dx)) * 3];
             };
-            for (const auto [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}, std::pair{1, 1}}) {
+            for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}, std::pair{1, 1}}) {
                 if (!std::equal(at(0, 0), at(0, 0) + 3, at(dx, dy))) {
                     ++uneven;
                     break;
