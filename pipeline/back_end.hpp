@@ -27,19 +27,6 @@ namespace tessera::pipeline {
 
 namespace detail {
 
-/// Requests the texels of `rect` of `target` (a depth buffer) for writing, every row at once: the
-/// rows of a tile are a pitch apart, which the hardware prefetcher does not follow, and touched
-/// first by the depth test each would wait on memory (the shadow pass: about 15% faster).
-inline void prefetch_rect(const raster::Surface& target, const raster::Rect& rect) {
-    const raster::Rect r = raster::intersect(rect, {0, 0, target.width(), target.height()});
-    if (r.empty()) return;
-    const std::size_t row_bytes = std::size_t(r.right - r.left) * raster::bytes_per_texel(target.format());
-    for (int y = r.top; y < r.bottom; ++y) {
-        const std::byte* row = target.texel_address(r.left, y);
-        for (std::size_t b = 0; b < row_bytes; b += 64) __builtin_prefetch(row + b, 1);
-    }
-}
-
 /// A tile's depth test: the draw's depth buffer (none when the test is off) and its state.
 struct TileDepth {
     raster::Surface* target;  ///< null: no depth test
@@ -57,7 +44,10 @@ struct TileDepth {
 
     explicit operator bool() const { return target != nullptr; }  ///< whether depth is tested
 
-    /// Requests the tile's depth rows before its first primitive (prefetch_rect).
+    /// Requests the tile's depth rows for writing before its first primitive, every row at once:
+    /// the rows of a tile are a pitch apart, which the hardware prefetcher does not follow, and
+    /// touched first by the depth test each would wait on memory (the shadow pass: about 15%
+    /// faster).
     void prefetch(const raster::Rect& rect) const;
 
     /// The depth test of the covered lanes `mask` of the quad at (x, y), even (lane i at
@@ -124,7 +114,14 @@ private:
 };
 
 inline void TileDepth::prefetch(const raster::Rect& rect) const {
-    if (target) prefetch_rect(*target, rect);
+    if (!target) return;
+    const raster::Rect r = raster::intersect(rect, {0, 0, target->width(), target->height()});
+    if (r.empty()) return;
+    const std::size_t row_bytes = std::size_t(r.right - r.left) * raster::bytes_per_texel(target->format());
+    for (int y = r.top; y < r.bottom; ++y) {
+        const std::byte* row = target->texel_address(r.left, y);
+        for (std::size_t b = 0; b < row_bytes; b += 64) __builtin_prefetch(row + b, 1);
+    }
 }
 
 /// N lanes from the quads' four-lane parts, joined in registers: an N-wide load of memory
@@ -158,17 +155,30 @@ template <int N>
 inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, unsigned keep,
                         const LaneVec<4, Lanes<N>>& colour) {
     using F = Lanes<N>;
-    const auto at = [&](int i) { return target.texel_address(qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1)); };
+    const auto texel = [&](int i) { return target.texel_address(qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1)); };
+    // Writes quad q's kept texels of `bytes` each from `from` (four in lane order: 4q and 4q + 1
+    // side by side in one row, 4q + 2 and 4q + 3 in the next), a row's two at once where both are.
+    const auto store_quad = [&](int q, const std::byte* from, std::size_t bytes) {
+        const unsigned m = (keep >> (4 * q)) & 15u;
+        if (m == 0) return;
+        for (int row = 0; row < 2; ++row) {
+            const unsigned pair = (m >> (2 * row)) & 3u;
+            if (pair == 0u) continue;  // (a bottom row past the target's is never kept)
+            std::byte* at = target.texel_address(qx[q], qy[q] + row);
+            const std::size_t first = std::size_t(2 * row) * bytes;
+            if (pair == 3u) std::memcpy(at, from + first, 2 * bytes);
+            else if (pair == 1u) std::memcpy(at, from + first, bytes);
+            else std::memcpy(at + bytes, from + first + bytes, bytes);
+        }
+    };
     switch (target.format()) {
     case raster::Format::R32G32B32A32_FLOAT:
         for (int g = 0; g < N; g += 4) {
             if (!((keep >> g) & 15u)) continue;
-            Lanes<4>::Vector channel[4], texel[4];
+            Lanes<4>::Vector channel[4], texels[4];
             for (int c = 0; c < 4; ++c) std::memcpy(&channel[c], reinterpret_cast<const float*>(&colour[c].v) + g, 16);
-            transpose4(channel, texel);  // its own inverse
-            for (int i = 0; i < 4; ++i) {
-                if (keep & (1u << (g + i))) std::memcpy(at(g + i), &texel[i], 16);
-            }
+            transpose4(channel, texels);  // its own inverse
+            store_quad(g / 4, reinterpret_cast<const std::byte*>(texels), 16);
         }
         return;
     case raster::Format::R8G8B8A8_UNORM: {  // float4_to_unorm8x4: clamp (NaN to 0), * 255 + 0.5, truncate
@@ -181,13 +191,13 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
         }
         std::int32_t words[N];
         std::memcpy(words, &word, sizeof words);
-        for (unsigned m = keep; m; m &= m - 1) std::memcpy(at(__builtin_ctz(m)), &words[__builtin_ctz(m)], 4);
+        for (int q = 0; q < N / 4; ++q) store_quad(q, reinterpret_cast<const std::byte*>(words + 4 * q), 4);
         return;
     }
     case raster::Format::R32_FLOAT:
         for (unsigned m = keep; m; m &= m - 1) {
             const int i = __builtin_ctz(m);
-            std::memcpy(at(i), reinterpret_cast<const float*>(&colour.x.v) + i, 4);
+            std::memcpy(texel(i), reinterpret_cast<const float*>(&colour.x.v) + i, 4);
         }
         return;
     default:

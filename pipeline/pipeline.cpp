@@ -58,6 +58,15 @@ Renderer::Renderer(RendererOptions options)
     workers_.resize(std::size_t(pool_.size()));
 }
 
+void Renderer::clear(raster::Surface& target, const glm::vec4& value) {
+    // A few bands per thread: the threads that finish first take the rest.
+    const std::size_t bands = std::min<std::size_t>(std::size_t(target.height()), 4 * std::size_t(pool_.size()));
+    pool_.parallel_for(bands, [&](std::size_t b, int) {
+        target.clear_rows(value, int(std::size_t(target.height()) * b / bands),
+                          int(std::size_t(target.height()) * (b + 1) / bands));
+    });
+}
+
 void Renderer::prepare_chunks(std::size_t count, int attribute_count, const raster::Rect& clip,
                               const raster::RasterizerState& state) {
     if (chunks_.size() < count) chunks_.resize(count);

@@ -94,6 +94,10 @@ public:
     /// the recording hooks, every other tile as without capture. Null stops capturing.
     void set_capture(PixelCapture* capture) { capture_ = capture; }
 
+    /// ClearRenderTargetView / ClearDepthStencilView: `value` into every texel of `target`
+    /// (Surface::clear's bytes), bands of rows in parallel on the renderer's threads.
+    void clear(raster::Surface& target, const glm::vec4& value);
+
     /// DrawIndexed (or Draw, with an empty IndexBuffer): assembles `args` of `indices` into
     /// `vertices` with the state's topology, runs the shader's stages and writes `targets`.
     /// Returns the draw's counts. A shader that does not fit the pipeline is rejected at compile

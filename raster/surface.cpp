@@ -47,12 +47,14 @@ Surface::Surface(int width, int height, Format format) : width_(width), height_(
     }
 }
 
-void Surface::clear(const glm::vec4& value) {
-    if (empty()) return;
-    store(0, 0, value);
+void Surface::clear_rows(const glm::vec4& value, int first_row, int end_row) {
+    if (empty() || first_row >= end_row) return;
+    std::byte* begin = texel_address(0, first_row);
+    const std::size_t size = std::size_t(end_row - first_row) * std::size_t(width_) * bytes_per_texel(format_);
+    store(0, first_row, value);
     // Doubling copies of the texels done so far: log2(texels) large memcpy calls.
-    for (std::size_t done = bytes_per_texel(format_); done < data_.size(); done *= 2) {
-        std::memcpy(data_.data() + done, data_.data(), std::min(done, data_.size() - done));
+    for (std::size_t done = bytes_per_texel(format_); done < size; done *= 2) {
+        std::memcpy(begin + done, begin, std::min(done, size - done));
     }
 }
 

@@ -154,7 +154,9 @@ public:
         }
     }
     /// Stores value into every texel.
-    void clear(const glm::vec4& value);
+    void clear(const glm::vec4& value) { clear_rows(value, 0, height_); }
+    /// Stores value into every texel of rows [first_row, end_row) (in range, first_row <= end_row).
+    void clear_rows(const glm::vec4& value, int first_row, int end_row);
 
     /// The float at (x, y) of a 32-bit float surface (D32_FLOAT, R32_FLOAT), without the format
     /// switch: the depth test's fast path.

@@ -394,7 +394,7 @@ shaders::TessellationQuadShader FrameRenderer::terrain_shader(const FrameSetting
 /// 1. Shadow: light 0's depth of the terrain and the objects, no pixel stage.
 void FrameRenderer::shadow_pass(const Shaders& shaders, FrameStats* stats) {
     run_pass(stats, capture_, "shadow", [&] {
-        shadow_map_.clear(glm::vec4(1.0f));
+        renderer_.clear(shadow_map_, glm::vec4(1.0f));
         pipeline::RenderTargets targets;
         targets.depth = &shadow_map_;
         const States states(pipeline::full_viewport(shadow_map_size, shadow_map_size));
@@ -413,8 +413,8 @@ template <class Terrain, class Sphere, class Cube, class Snow>
 PassStats FrameRenderer::draw_view(const Terrain& terrain, const Sphere& sphere, const Cube& cube, const Snow& snow,
                                    const States& states, raster::Surface& colour, const glm::vec4& clear,
                                    bool wireframe) {
-    colour.clear(clear);
-    depth_buffer_.clear(glm::vec4(1.0f));
+    renderer_.clear(colour, clear);
+    renderer_.clear(depth_buffer_, glm::vec4(1.0f));
     pipeline::RenderTargets targets;
     targets.color[0] = &colour;
     targets.depth = &depth_buffer_;
@@ -478,7 +478,7 @@ void FrameRenderer::back_buffer_pass(const Shaders& shaders, const States& state
     shaders::TextureShader shader = shaders.present;
     shader.texture = depth_of_field ? blur_v_ : scene_texture_;
     run_pass(stats, capture_, "back buffer", [&] {
-        back_buffer_.clear(clear_colour);
+        renderer_.clear(back_buffer_, clear_colour);
         return draw_full_screen(shader, states, back_buffer_);
     });
 }
