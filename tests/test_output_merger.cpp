@@ -1,11 +1,13 @@
 // The output merger: depth functions, blend factors and ops, write masks, scissor, formats.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "raster/output_merger.hpp"
@@ -305,4 +307,38 @@ TEST_CASE("UNORM8 conversion: NaN to 0, saturate, round half up; the packed form
         if (raster::float4_to_unorm8x4(v) != expected) ++mismatches;
     }
     CHECK(mismatches == 0);
+}
+
+TEST_CASE("Renderer::clear writes Surface::clear's bytes on any thread count, and clear_rows only its rows",
+          "[output-merger]") {
+    const glm::vec4 value(0.25f, -1.5f, 0.75f, 2.0f);
+    for (const raster::Format format : {raster::Format::R8G8B8A8_UNORM, raster::Format::R32G32B32A32_FLOAT,
+                                        raster::Format::D32_FLOAT, raster::Format::R8_UNORM}) {
+        for (const auto& [w, h] : {std::pair{203, 117}, std::pair{1, 1}, std::pair{5, 3}, std::pair{64, 64}}) {
+            INFO(raster::format_name(format) << " " << w << " x " << h);
+            raster::Surface expected(w, h, format);
+            expected.clear(value);
+            for (const int threads : {1, 2, 3, 16}) {
+                INFO(threads << " threads");
+                pipeline::Renderer renderer({threads});
+                raster::Surface target(w, h, format);
+                target.clear(glm::vec4(0.5f));
+                renderer.clear(target, value);
+                CHECK(std::equal(target.bytes().begin(), target.bytes().end(), expected.bytes().begin()));
+            }
+            // Rows [1, h - 1) only: the first and last keep the old value.
+            if (h >= 3) {
+                raster::Surface target(w, h, format), old(w, h, format);
+                target.clear(glm::vec4(0.5f));
+                old.clear(glm::vec4(0.5f));
+                target.clear_rows(value, 1, h - 1);
+                const std::size_t row = target.bytes().size() / std::size_t(h);
+                const auto bytes = target.bytes();
+                CHECK(std::equal(bytes.begin(), bytes.begin() + std::ptrdiff_t(row), old.bytes().begin()));
+                CHECK(std::equal(bytes.begin() + std::ptrdiff_t(row), bytes.end() - std::ptrdiff_t(row),
+                                 expected.bytes().begin() + std::ptrdiff_t(row)));
+                CHECK(std::equal(bytes.end() - std::ptrdiff_t(row), bytes.end(), old.bytes().end() - std::ptrdiff_t(row)));
+            }
+        }
+    }
 }
