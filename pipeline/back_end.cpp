@@ -38,12 +38,14 @@ inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderT
 // rasterizer inlined into each for its instruction set (target_clones cannot be combined with
 // flatten in Clang).
 [[gnu::flatten]] std::uint64_t depth_only_portable(const PipelineState& state, const RenderTargets& targets,
-                                                   std::span<const raster::BinnedPrimitive> primitives, const raster::Rect& rect) {
+                                                   std::span<const raster::BinnedPrimitive> primitives,
+                                                   const raster::Rect& rect) {
     return depth_only_kernel(state, targets, primitives, rect);
 }
 
 [[gnu::target("avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]] std::uint64_t depth_only_avx2(
-    const PipelineState& state, const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives, const raster::Rect& rect) {
+    const PipelineState& state, const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives,
+    const raster::Rect& rect) {
     return depth_only_kernel(state, targets, primitives, rect);
 }
 

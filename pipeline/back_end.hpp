@@ -473,13 +473,17 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
 /// shade_tile_lanes with 4 lanes, in the baseline instruction set (SSE2).
 template <class Shader, class PixelIn>
 [[gnu::flatten]] std::uint64_t shade_tile_lanes4(const Shader& shader, const PipelineState& state,
-                                                 const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives, const raster::Rect& rect) {
+                                                 const RenderTargets& targets,
+                                                 std::span<const raster::BinnedPrimitive> primitives,
+                                                 const raster::Rect& rect) {
     return shade_tile_lanes<Shader, PixelIn, 4>(shader, state, targets, primitives, rect);
 }
 /// shade_tile_lanes with 8 lanes for AVX2.
 template <class Shader, class PixelIn>
 [[gnu::target("avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]] std::uint64_t shade_tile_lanes8_avx2(
-    const Shader& shader, const PipelineState& state, const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives, const raster::Rect& rect) {
+    const Shader& shader, const PipelineState& state, const RenderTargets& targets,
+    std::span<const raster::BinnedPrimitive> primitives,
+    const raster::Rect& rect) {
     return shade_tile_lanes<Shader, PixelIn, 8>(shader, state, targets, primitives, rect);
 }
 /// shade_tile_lanes with 16 lanes for AVX-512.
@@ -511,7 +515,8 @@ bool lane_width_native(LaneWidth width) noexcept;
 /// depth_only_tile without a pixel stage.
 template <class Shader, class PixelIn>
 std::uint64_t shade_tile_at(LaneWidth width, const Shader& shader, const PipelineState& state,
-                            const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives, const raster::Rect& rect) {
+                            const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives,
+                            const raster::Rect& rect) {
     if constexpr (!HasPixelStage<Shader, PixelIn>) {
         return depth_only_tile(state, targets, primitives, rect);
     } else if constexpr (HasLanePixelStage<Shader, PixelIn, 4> && HasLanePixelStage<Shader, PixelIn, 8> &&

@@ -42,7 +42,8 @@ void TileBins::bin_rows(std::span<const SetupBuffer* const> parts, int first_row
     for (const SetupBuffer* part : parts) {
         for (const PrimitiveSetup& p : part->primitives()) {
             const Rect& r = p.bounds;
-            const int ty0 = std::max(r.top / tile_size_, first_row), ty1 = std::min((r.bottom - 1) / tile_size_, end_row - 1);
+            const int ty0 = std::max(r.top / tile_size_, first_row);
+            const int ty1 = std::min((r.bottom - 1) / tile_size_, end_row - 1);
             if (ty0 > ty1) continue;
             const int tx0 = r.left / tile_size_, tx1 = (r.right - 1) / tile_size_;
             const BinnedPrimitive entry{&p, part->planes(p)};
