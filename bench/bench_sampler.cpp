@@ -156,14 +156,14 @@ template <class Sample>
 }
 template <class Sample>
 #if !defined(__SANITIZE_THREAD__)
-[[gnu::target("avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]]
+[[gnu::target(TESSERA_LANES8_TARGET)]]
 #endif
 [[gnu::flatten]] float sum_lanes8(const Columns& q, const Sample& sample) {
     return sum_samples<8>(q, sample);
 }
 template <class Sample>
 #if !defined(__SANITIZE_THREAD__)
-[[gnu::target("avx512f,avx512vl,avx512bw,avx512dq,avx512cd,avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]]
+[[gnu::target(TESSERA_LANES16_TARGET)]]
 #endif
 [[gnu::flatten]] float sum_lanes16(const Columns& q, const Sample& sample) {
     return sum_samples<16>(q, sample);

@@ -43,13 +43,13 @@ inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderT
     return depth_only_kernel(state, targets, primitives, rect);
 }
 
-[[gnu::target("avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]] std::uint64_t depth_only_avx2(
+[[gnu::target(TESSERA_LANES8_TARGET)]] [[gnu::flatten]] std::uint64_t depth_only_avx2(
     const PipelineState& state, const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives,
     const raster::Rect& rect) {
     return depth_only_kernel(state, targets, primitives, rect);
 }
 
-[[gnu::target("avx512f,avx512vl,avx512bw,avx512dq,avx512cd,avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]]
+[[gnu::target(TESSERA_LANES16_TARGET)]] [[gnu::flatten]]
 std::uint64_t depth_only_avx512(const PipelineState& state, const RenderTargets& targets,
                                 std::span<const raster::BinnedPrimitive> primitives,
                                 const raster::Rect& rect) {

@@ -480,7 +480,7 @@ template <class Shader, class PixelIn>
 }
 /// shade_tile_lanes with 8 lanes for AVX2.
 template <class Shader, class PixelIn>
-[[gnu::target("avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]] std::uint64_t shade_tile_lanes8_avx2(
+[[gnu::target(TESSERA_LANES8_TARGET)]] [[gnu::flatten]] std::uint64_t shade_tile_lanes8_avx2(
     const Shader& shader, const PipelineState& state, const RenderTargets& targets,
     std::span<const raster::BinnedPrimitive> primitives,
     const raster::Rect& rect) {
@@ -488,7 +488,7 @@ template <class Shader, class PixelIn>
 }
 /// shade_tile_lanes with 16 lanes for AVX-512.
 template <class Shader, class PixelIn>
-[[gnu::target("avx512f,avx512vl,avx512bw,avx512dq,avx512cd,avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c")]] [[gnu::flatten]]
+[[gnu::target(TESSERA_LANES16_TARGET)]] [[gnu::flatten]]
 std::uint64_t shade_tile_lanes16_avx512(const Shader& shader, const PipelineState& state, const RenderTargets& targets,
                                         std::span<const raster::BinnedPrimitive> primitives,
                                         const raster::Rect& rect) {
@@ -501,14 +501,6 @@ std::uint64_t shade_tile_lanes16_avx512(const Shader& shader, const PipelineStat
 std::uint64_t depth_only_tile(const PipelineState& state, const RenderTargets& targets,
                               std::span<const raster::BinnedPrimitive> primitives,
                               const raster::Rect& rect);
-
-/// The lane widths the back end can run: 1 (the one-lane stage), 4, 8 and 16.
-enum class LaneWidth : int { one = 1, four = 4, eight = 8, sixteen = 16 };
-
-/// The widest lanes this CPU runs natively: 16 with AVX-512 (F, VL, BW, DQ), 8 with AVX2, else 4.
-LaneWidth native_lane_width() noexcept;
-/// Whether this CPU has the instruction set of the native kernel of that width.
-bool lane_width_native(LaneWidth width) noexcept;
 
 /// The tile with the pixel stage on `width` lanes where the shader has a lane stage (the native
 /// kernel where the CPU runs it, else the portable one, with the same bits), else one lane;

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "pipeline/input_assembler.hpp"
+#include "pipeline/lanes.hpp"
 #include "pipeline/stages.hpp"
 #include "pipeline/tessellator.hpp"
 #include "raster/clipper.hpp"
@@ -81,14 +83,118 @@ void run_vertex_stage(raster::ThreadPool& pool, const Shader& shader, std::span<
     });
 }
 
+// ---------------------------------------------------------------------------------------------
+// The domain stage on lanes.
+
+/// Whether S's domain stage runs on N lanes: domain(constants, LaneVec<K, Lanes<N>> location,
+/// patch) returns the one-lane output's struct template over Lanes<N> (DomainOut = T<float>,
+/// T<Lanes<N>> laid out as N DomainOuts' floats, member by member).
+template <class S, class VOut, int N>
+concept HasLaneDomainStage = HasTessellation<S, VOut> && requires {
+    typename RebindLanes<typename TessellationTypes<S, VOut>::DomainOut, Lanes<N>>;
+} && !std::is_void_v<RebindLanes<typename TessellationTypes<S, VOut>::DomainOut, Lanes<N>>> &&
+    sizeof(RebindLanes<typename TessellationTypes<S, VOut>::DomainOut, Lanes<N>>) ==
+        sizeof(typename TessellationTypes<S, VOut>::DomainOut) * std::size_t(N) &&
+    requires(const S& s, const typename TessellationTypes<S, VOut>::Constants& c,
+             const LaneVec<TessellationTypes<S, VOut>::Location::length(), Lanes<N>>& location,
+             const typename TessellationTypes<S, VOut>::Output& patch) {
+        {
+            s.domain(c, location, patch)
+        } -> std::same_as<RebindLanes<typename TessellationTypes<S, VOut>::DomainOut, Lanes<N>>>;
+    };
+
+/// out[i] = shader.domain(constants, points[i], patch) for every point, N points a call: the
+/// same bits as one at a time (every lane computes what the one-lane call computes, in the
+/// same order). The last call's missing lanes repeat its last point, and are not stored.
+template <class Shader, class VOut, int N>
+void domain_lanes(const Shader& shader, const typename TessellationTypes<Shader, VOut>::Constants& constants,
+                  const typename TessellationTypes<Shader, VOut>::Output& patch, std::span<const glm::vec3> points,
+                  typename TessellationTypes<Shader, VOut>::DomainOut* out) {
+    using TT = TessellationTypes<Shader, VOut>;
+    using DOut = typename TT::DomainOut;
+    constexpr int components = TT::Location::length();
+    constexpr int stride = int(sizeof(DOut) / sizeof(float));
+    LaneVec<components, Lanes<N>> location;
+    for (std::size_t first = 0; first < points.size(); first += std::size_t(N)) {
+        const int count = int(std::min<std::size_t>(std::size_t(N), points.size() - first));
+        for (int i = 0; i < N; ++i) {
+            const glm::vec3& p = points[first + std::size_t(i < count ? i : count - 1)];
+            for (int c = 0; c < components; ++c) location[c][i] = p[c];
+        }
+        const auto wide = shader.domain(constants, location, patch);
+        float across[stride][N];  // member float k of lane i at [k][i]
+        std::memcpy(across, &wide, sizeof across);
+        for (int i = 0; i < count; ++i) {
+            float one[stride];
+            for (int k = 0; k < stride; ++k) one[k] = across[k][i];
+            std::memcpy(static_cast<void*>(&out[first + std::size_t(i)]), one, sizeof one);
+        }
+    }
+}
+
+// A kernel per instruction set, as the back end's (pipeline/lanes.hpp, TESSERA_LANES16_TARGET).
+// ThreadSanitizer builds use the portable form (raster/rasterize.hpp's TESSERA_AVX2_CLONES).
+
+/// domain_lanes with 8 lanes for AVX2.
+template <class Shader, class VOut>
+[[gnu::target(TESSERA_LANES8_TARGET)]] [[gnu::flatten]] void domain_lanes8_avx2(
+    const Shader& shader, const typename TessellationTypes<Shader, VOut>::Constants& constants,
+    const typename TessellationTypes<Shader, VOut>::Output& patch, std::span<const glm::vec3> points,
+    typename TessellationTypes<Shader, VOut>::DomainOut* out) {
+    domain_lanes<Shader, VOut, 8>(shader, constants, patch, points, out);
+}
+/// domain_lanes with 16 lanes for AVX-512.
+template <class Shader, class VOut>
+[[gnu::target(TESSERA_LANES16_TARGET)]] [[gnu::flatten]] void domain_lanes16_avx512(
+    const Shader& shader, const typename TessellationTypes<Shader, VOut>::Constants& constants,
+    const typename TessellationTypes<Shader, VOut>::Output& patch, std::span<const glm::vec3> points,
+    typename TessellationTypes<Shader, VOut>::DomainOut* out) {
+    domain_lanes<Shader, VOut, 16>(shader, constants, patch, points, out);
+}
+
+/// The domain stage over one patch's points on `width` lanes where the shader has a lane domain
+/// stage (the native kernel where the CPU runs it, else the portable one: the same bits), else
+/// one point at a time.
+template <class Shader, class VOut>
+void run_domain_stage(LaneWidth width, const Shader& shader,
+                      const typename TessellationTypes<Shader, VOut>::Constants& constants,
+                      const typename TessellationTypes<Shader, VOut>::Output& patch, std::span<const glm::vec3> points,
+                      typename TessellationTypes<Shader, VOut>::DomainOut* out) {
+    using TT = TessellationTypes<Shader, VOut>;
+    if constexpr (HasLaneDomainStage<Shader, VOut, 4> && HasLaneDomainStage<Shader, VOut, 8> &&
+                  HasLaneDomainStage<Shader, VOut, 16>) {
+        [[maybe_unused]] const bool native = lane_width_native(width);
+        switch (width) {
+        case LaneWidth::sixteen:
+#if !defined(__SANITIZE_THREAD__)
+            if (native) return domain_lanes16_avx512<Shader, VOut>(shader, constants, patch, points, out);
+#endif
+            return domain_lanes<Shader, VOut, 16>(shader, constants, patch, points, out);
+        case LaneWidth::eight:
+#if !defined(__SANITIZE_THREAD__)
+            if (native) return domain_lanes8_avx2<Shader, VOut>(shader, constants, patch, points, out);
+#endif
+            return domain_lanes<Shader, VOut, 8>(shader, constants, patch, points, out);
+        case LaneWidth::four: return domain_lanes<Shader, VOut, 4>(shader, constants, patch, points, out);
+        case LaneWidth::one: break;
+        }
+    }
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        typename TT::Location location;
+        if constexpr (Shader::tessellation_domain == Domain::Tri) location = points[i];
+        else location = glm::vec2(points[i]);
+        out[i] = shader.domain(constants, location, patch);
+    }
+}
+
 /// Primitives [first, last) of the assembly, whose vertices the vertex stage shaded into
 /// `shaded`: tessellated (hull, patch constants, tessellator, domain) where the shader has those
 /// stages, through its geometry stage where it has one, then clipped and set up into `chunk`.
 /// `Last` is the output type of the last stage before the rasterizer.
 template <class Shader, class VOut, class Last>
-void run_front_end_chunk(const Shader& shader, const VOut* shaded, const Assembly& assembly, std::size_t first,
-                         std::size_t last, const raster::Viewport& viewport, const raster::GuardBand& band,
-                         FrontEndScratch& scratch, FrontEndChunk& chunk) {
+void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shaded, const Assembly& assembly,
+                         std::size_t first, std::size_t last, const raster::Viewport& viewport,
+                         const raster::GuardBand& band, FrontEndScratch& scratch, FrontEndChunk& chunk) {
     constexpr int stride = int(sizeof(Last) / sizeof(float));
     const std::size_t per = std::size_t(assembly.vertices_per_primitive);
     const std::string_view name = shader_name<Shader>();
@@ -149,12 +255,7 @@ void run_front_end_chunk(const Shader& shader, const VOut* shaded, const Assembl
             }
             const auto& points = scratch.tessellated.points;
             DOut* domain_out = scratch_array<DOut>(scratch.domain_out, points.size());
-            for (std::size_t i = 0; i < points.size(); ++i) {
-                typename TT::Location location;
-                if constexpr (Shader::tessellation_domain == Domain::Tri) location = points[i];
-                else location = glm::vec2(points[i]);
-                domain_out[i] = shader.domain(constants, location, out);
-            }
+            run_domain_stage<Shader, VOut>(lanes, shader, constants, out, std::span<const glm::vec3>(points), domain_out);
             chunk.domain_points += points.size();
             const auto& indices = scratch.tessellated.indices;
             const int k = int(indices_per_primitive(Shader::output_topology));

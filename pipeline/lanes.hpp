@@ -10,10 +10,12 @@
 // picks per lane, any() and all() let code skip work no lane needs.
 #pragma once
 
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+#include <utility>
 
 #include "raster/comparison.hpp"
 
@@ -408,6 +410,28 @@ inline void set_lane(LaneVec<4, Lanes<N>>& v, int i, const glm::vec4& c) {
     v.z[i] = c.z;
     v.w[i] = c.w;
 }
+
+/// The lane widths the stages can run: 1 (the one-lane stage), 4, 8 and 16.
+enum class LaneWidth : int { one = 1, four = 4, eight = 8, sixteen = 16 };
+
+/// The widest lanes this CPU runs natively: 16 with AVX-512 (F, VL, BW, DQ), 8 with AVX2, else 4.
+LaneWidth native_lane_width() noexcept;
+/// Whether this CPU has the instruction set of the native kernel of that width.
+bool lane_width_native(LaneWidth width) noexcept;
+
+// The instruction sets of the 8- and 16-lane kernels, for gnu::target: GCC's vector code follows
+// the ISA of the function it is inlined into, so each width's kernel is a function of its own
+// (with gnu::flatten, which inlines the shader's stage into it), picked at load time.
+#define TESSERA_LANES8_TARGET "avx2,fma,bmi,bmi2,popcnt,lzcnt,f16c"
+#define TESSERA_LANES16_TARGET "avx512f,avx512vl,avx512bw,avx512dq,avx512cd," TESSERA_LANES8_TARGET
+
+/// The lane type of a vector: float for glm's vectors, F for LaneVec<K, F>.
+template <class V>
+using LaneOf = std::remove_cvref_t<decltype(std::declval<const V&>().x)>;
+/// A K-vector of some lane type: glm::vec<K, float> or LaneVec<K, Lanes<N>>. A stage taking
+/// one (a domain location, say) is written once for every width.
+template <class V, int K>
+concept LaneVector = std::same_as<V, Vec<K, LaneOf<V>>>;
 
 /// The lanes whose results the back end keeps in the pixel-stage call running on this thread
 /// (bit i for lane i; all outside one). Sampling skips the others where it goes lane by lane:

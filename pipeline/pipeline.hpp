@@ -59,9 +59,9 @@ std::pair<int, int> validate_targets(const RenderTargets& targets);
 struct RendererOptions {
     int threads = 0;                                       ///< worker threads; 0: all cores
     int tile_size = raster::TileBins::default_tile_size;  ///< screen tile edge in pixels (a multiple of 8)
-    /// Lanes of the pixel stage: 0 the CPU's native width (native_lane_width()), 1 the one-lane
-    /// stage, or 4, 8, 16. Shaders without a lane stage run on one lane. Every width gives the
-    /// same bits.
+    /// Lanes of the domain and pixel stages: 0 the CPU's native width (native_lane_width()), 1
+    /// the one-lane stages, or 4, 8, 16. Stages without a lane form run on one lane. Every width
+    /// gives the same bits.
     int lanes = 0;
 };
 
@@ -86,7 +86,7 @@ public:
     int threads() const { return pool_.size(); }
     /// The edge of the screen tiles in pixels.
     int tile_size() const { return options_.tile_size; }
-    /// The pixel stage's lanes (RendererOptions::lanes, 0 resolved to the native width).
+    /// The domain and pixel stages' lanes (RendererOptions::lanes, 0 resolved to the native width).
     LaneWidth lanes() const { return lanes_; }
 
     /// Pixel history: while `capture` is set (and enabled), each draw appends a DrawRecord to
@@ -209,9 +209,9 @@ DrawStats Renderer::draw_checked(const Shader& shader, std::span<const Vertex> v
     const raster::GuardBand band = raster::guard_band(state.viewport);
     pool_.parallel_for(chunk_count, [&](std::size_t c, int worker) {
         const std::size_t first = c * chunk_size;
-        run_front_end_chunk<Shader, VOut, Last>(shader, shaded, assembly_, first, std::min(count, first + chunk_size),
-                                                state.viewport, band, workers_[std::size_t(worker)].front_end,
-                                                chunks_[c]);
+        run_front_end_chunk<Shader, VOut, Last>(lanes_, shader, shaded, assembly_, first,
+                                                std::min(count, first + chunk_size), state.viewport, band,
+                                                workers_[std::size_t(worker)].front_end, chunks_[c]);
     });
     merge_chunks(chunk_count, stats);
 

@@ -530,6 +530,54 @@ inline BilinearAxis<N> bilinear_axis(Lanes<N> r, typename LaneMask<N>::Vector n)
     return a;
 }
 
+/// Range reduction (spec 7.18.6) of both coordinates for N lanes, as reduce_range (Clamp) and
+/// wrap4 (Wrap) compute it: the same bits.
+template <TextureAddressMode Mode, int N>
+inline LaneVec<2, Lanes<N>> reduce_range_lanes(const LaneVec<2, Lanes<N>>& uv) noexcept {
+    static_assert(Mode == TextureAddressMode::Clamp || Mode == TextureAddressMode::Wrap);
+    using F = Lanes<N>;
+    using Ints = typename LaneMask<N>::Vector;
+    using Floats = typename F::Vector;
+    LaneVec<2, F> r;
+    for (int c = 0; c < 2; ++c) {
+        const F u = uv[c];
+        if constexpr (Mode == TextureAddressMode::Clamp) {
+            r[c] = clamp_range(u);
+        } else {
+            // u - floor(u) where |u| < 2^23 (floor by truncation), else u - u.
+            const LaneMask<N> small = select(u < 0.0f, -u, u) < 8388608.0f;
+            const F x = select(small, u, F(0.0f));
+            Ints t = __builtin_convertvector(x.v, Ints);
+            t += __builtin_convertvector(t, Floats) > x.v;  // -1 where truncation rounded up
+            r[c] = u - select(small, F(__builtin_convertvector(t, Floats)), u);
+        }
+    }
+    return r;
+}
+
+/// Bilinear samples of one level for N lanes in address mode Mode on both axes: texture.cpp's
+/// sample kernel at one level with a linear filter in vector form (spec 7.18.8: the 2 x 2 texels
+/// of s = u size - 0.5 weighted, summed in the kernel's order; the same bits), any format.
+template <TextureAddressMode Mode, int N>
+inline LaneVec<4, Lanes<N>> bilinear_samples(const raster::Surface& level, const LaneVec<2, Lanes<N>>& uv) noexcept {
+    using F = Lanes<N>;
+    using Ints = typename LaneMask<N>::Vector;
+    const int width = level.width();
+    const LaneVec<2, F> r = reduce_range_lanes<Mode>(uv);
+    const BilinearAxis<N> u = bilinear_axis<Mode, N>(r.x, Ints{} + width);
+    const BilinearAxis<N> v = bilinear_axis<Mode, N>(r.y, Ints{} + level.height());
+    const F wu0 = 1.0f - u.frac, wv0 = 1.0f - v.frac;
+    const F weight[4] = {wu0 * wv0, wu0 * v.frac, u.frac * wv0, u.frac * v.frac};  // (x0,y0) (x0,y1) (x1,y0) (x1,y1)
+    const Ints index[4] = {v.t0 * width + u.t0, v.t1 * width + u.t0, v.t0 * width + u.t1, v.t1 * width + u.t1};
+    LaneVec<4, F> out = gather_texels<N>(level, index[0]);
+    for (int c = 0; c < 4; ++c) out[c] = out[c] * weight[0];
+    for (int k = 1; k < 4; ++k) {
+        const LaneVec<4, F> texel = gather_texels<N>(level, index[k]);
+        for (int c = 0; c < 4; ++c) out[c] = out[c] + texel[c] * weight[k];
+    }
+    return out;
+}
+
 /// Comparison samples of a one-channel float level (R32_FLOAT, D32_FLOAT) for N lanes, both
 /// axes Clamp: texture.cpp's compare kernel at one level in vector form (spec 7.18.15; the same
 /// operations in the same order, so the same bits). Point: the compare of texel floor(u size);
@@ -579,10 +627,6 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
     using Ints = typename LaneMask<N>::Vector;
     using Floats = typename F::Vector;
     const auto to_float = [](Ints i) { return F(__builtin_convertvector(i, Floats)); };
-    const auto floor_small = [&](F x) {  // floor of |x| < 2^23, by truncation
-        const Ints t = __builtin_convertvector(x.v, Ints);
-        return t + (__builtin_convertvector(t, Floats) > x.v);  // -1 where truncation rounded up
-    };
     // Mip selection (sample_at_lod): level 0 alone when magnifying (lod <= 0) or at one level;
     // at or past the last level, the last alone; else floor(lod) and the next, by frac(lod).
     const std::span<const raster::Surface> levels = tex.levels();
@@ -592,17 +636,7 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
     const Ints level_a = last == 0 ? Ints{} : (((lod >= float(last)) & (lod > 0.0f)).v ? Ints{} + last : whole);
     const F w1 = select(between, lod - to_float(whole), F(0.0f));
     const Ints level_b = level_a - (w1 != F(0.0f)).v;  // the next level where it is blended (true is -1)
-    // Range reduction (spec 7.18.6), as reduce_range and wrap4.
-    LaneVec<2, F> r;
-    for (int c = 0; c < 2; ++c) {
-        const F u = uv[c];
-        if constexpr (Mode == TextureAddressMode::Clamp) {
-            r[c] = clamp_range(u);
-        } else {
-            const LaneMask<N> small = select(u < 0.0f, -u, u) < 8388608.0f;
-            r[c] = u - select(small, to_float(floor_small(select(small, u, F(0.0f)))), u);
-        }
-    }
+    const LaneVec<2, F> r = reduce_range_lanes<Mode>(uv);
     // One level's bilinear filter (spec 7.18.8, LevelFilter::bilinear): texels floor(s) and
     // floor(s) + 1 of s = u * size - 0.5, weighted 1 - frac(s) and frac(s). fetch(index)
     // reads the texels' words at indices y * width + x.
@@ -682,11 +716,18 @@ inline LaneVec<4, Lanes<N>> TextureMethods<Derived>::SampleLevel(const SamplerSt
                                                                  float lod) const noexcept {
     const TextureView tex = self();
     const float clamped = bias_and_clamp_lod(lod, sampler);
-    // sample_lod's point path, decided once for the N lanes.
-    if (tex.bound() && !(clamped > 0.0f) && !filter_mag_linear(sampler.filter) && sampler.address_u == sampler.address_v) {
+    // sample_lod's magnification (level 0, the mag filter), decided once for the N lanes.
+    if (tex.bound() && !(clamped > 0.0f) && sampler.address_u == sampler.address_v) {
         const raster::Surface& level0 = tex.levels()[0];
-        if (sampler.address_u == TextureAddressMode::Clamp) return point_samples<TextureAddressMode::Clamp>(level0, uv);
-        if (sampler.address_u == TextureAddressMode::Wrap) return point_samples<TextureAddressMode::Wrap>(level0, uv);
+        const bool linear = filter_mag_linear(sampler.filter);
+        if (sampler.address_u == TextureAddressMode::Clamp) {
+            return linear ? bilinear_samples<TextureAddressMode::Clamp>(level0, uv)
+                          : point_samples<TextureAddressMode::Clamp>(level0, uv);
+        }
+        if (sampler.address_u == TextureAddressMode::Wrap) {
+            return linear ? bilinear_samples<TextureAddressMode::Wrap>(level0, uv)
+                          : point_samples<TextureAddressMode::Wrap>(level0, uv);
+        }
     }
     LaneVec<4, Lanes<N>> out(0.0f);
     for (unsigned m = live_lanes & ((1u << N) - 1u); m; m &= m - 1) {

@@ -66,10 +66,13 @@ void run_pass(FrameStats* stats, FrameCapture* capture, const char* name, Body&&
 /// are the terrain's own (TerrainTessellation); the positions are exactly the DepthShader's.
 struct TerrainDepthOnly : shaders::TerrainTessellation {
     static constexpr const char* name = "DepthShader (depth only)";
-    struct Out {
-        glm::vec4 position;  ///< SV_Position
+    template <class F>
+    struct OutT {
+        pipeline::Vec4<F> position;  ///< SV_Position
     };
-    Out domain(const shaders::TessellationFactors&, const glm::vec2& uv, const OutputPatch& patch) const {
+    using Out = OutT<float>;
+    template <pipeline::LaneVector<2> UV>
+    OutT<pipeline::LaneOf<UV>> domain(const shaders::TessellationFactors&, const UV& uv, const OutputPatch& patch) const {
         return {surface_point(uv, patch).clip};
     }
 };

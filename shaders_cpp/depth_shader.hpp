@@ -34,8 +34,10 @@ struct DepthShader : TerrainTessellation {
 
     /// The domain shader: "Same as TessellationQuadShader": the same surface point; this pass
     /// needs only its clip-space position.
-    PixelIn domain(const TessellationFactors&, const glm::vec2& uv, const OutputPatch& patch) const {
-        const glm::vec4 clip = surface_point(uv, patch).clip;
+    /// One location, or N.
+    template <pipeline::LaneVector<2> UV>
+    PixelInT<pipeline::LaneOf<UV>> domain(const TessellationFactors&, const UV& uv, const OutputPatch& patch) const {
+        const auto clip = surface_point(uv, patch).clip;
         return {clip, clip};
     }
 

@@ -81,8 +81,9 @@ V unit_or_zero(const V& v) {
 
 /// "Multiplies the normal by the world matrix" and normalises it (world matrices here rotate,
 /// translate and scale uniformly, so no inverse transpose is needed).
-inline glm::vec3 world_normal(const MatrixBuffer& m, const glm::vec3& normal) {
-    return unit_or_zero(glm::mat3(m.world) * normal);
+template <class V>
+V world_normal(const MatrixBuffer& m, const V& normal) {
+    return unit_or_zero(V(glm::mat3(m.world) * normal));
 }
 
 /// A point light's attenuation 1 / (a.x + a.y d + a.z d^2) at distance d (the seed's

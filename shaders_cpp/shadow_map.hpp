@@ -31,7 +31,8 @@ struct LightMatrixBuffer {
 };
 
 /// Light-clip position of a world-space point: light_projection * light_view * (p, 1).
-inline glm::vec4 to_light_clip(const LightMatrixBuffer& m, const glm::vec4& world) {
+template <class V>
+V to_light_clip(const LightMatrixBuffer& m, const V& world) {
     return m.light_projection * (m.light_view * world);
 }
 

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
 #include <glm/common.hpp>
@@ -36,8 +37,11 @@ struct HeightMap {
     pipeline::SamplerState sampler = bilinear_clamp_sampler();  ///< bilinear, clamp (docs/scene.md)
     float scale = 8.0f;  ///< world height of a heightmap value of 1
 
-    /// World height at uv: the filtered texel's x times scale.
-    float height(glm::vec2 uv) const { return texture.SampleLevel(sampler, uv, 0.0f).x * scale; }
+    /// World height at uv (one lane or N): the filtered texel's x times scale.
+    template <pipeline::LaneVector<2> UV>
+    pipeline::LaneOf<UV> height(const UV& uv) const {
+        return texture.SampleLevel(sampler, uv, 0.0f).x * scale;
+    }
 };
 
 /// The hull shader's "Passed in: Camera position", with docs/scene.md's distance rule: an edge or
@@ -56,13 +60,16 @@ struct TessellationFactors {
     float inside[2];  ///< SV_InsideTessFactor along u and v
 };
 
-/// A point of the displaced surface, before a shader picks what its next stage needs.
-struct TerrainPoint {
-    glm::vec4 clip;      ///< projection * view * world * position
-    glm::vec3 world;     ///< world-space position (the seed's Position3D)
-    glm::vec2 tex;       ///< the interpolated texture coordinate, where the heightmap was read
-    glm::vec3 normal;    ///< interpolated control-point normal, in world space, normalised (0 if zero)
+/// A point of the displaced surface, before a shader picks what its next stage needs, over the
+/// lane type F.
+template <class F>
+struct TerrainPointT {
+    pipeline::Vec4<F> clip;    ///< projection * view * world * position
+    pipeline::Vec3<F> world;   ///< world-space position (the seed's Position3D)
+    pipeline::Vec2<F> tex;     ///< the interpolated texture coordinate, where the heightmap was read
+    pipeline::Vec3<F> normal;  ///< interpolated control-point normal, in world space, normalised (0 if zero)
 };
+using TerrainPoint = TerrainPointT<float>;  ///< one lane
 
 /// The vertex, hull and patch-constant stages of the terrain, and the domain stage's
 /// surface point. TessellationQuadShader and DepthShader derive from it and add their own
@@ -160,26 +167,30 @@ struct TerrainTessellation {
     }
 
     /// The domain shader, the part both shaders share: the displaced world and clip positions,
-    /// texture coordinate and world normal at domain location uv.
-    TerrainPoint surface_point(const glm::vec2& uv, const OutputPatch& patch) const {
+    /// texture coordinate and world normal at domain location uv (one lane, or N locations).
+    template <pipeline::LaneVector<2> UV>
+    TerrainPointT<pipeline::LaneOf<UV>> surface_point(const UV& uv, const OutputPatch& patch) const {
         using pipeline::lerp;
+        using F = pipeline::LaneOf<UV>;
         // "Interpolates between the four vertices and finding the correct vertex, normal and
         // texture given the correct coordinate."
         const auto bilerp = [&](auto member) {
-            return lerp(lerp(patch[0].*member, patch[1].*member, uv.x), lerp(patch[3].*member, patch[2].*member, uv.x),
-                        uv.y);
+            using V = pipeline::Vec<std::remove_cvref_t<decltype(patch[0].*member)>::length(), F>;
+            return lerp(lerp(V(patch[0].*member), V(patch[1].*member), uv.x),
+                        lerp(V(patch[3].*member), V(patch[2].*member), uv.x), uv.y);
         };
-        glm::vec3 position = bilerp(&ControlPoint::position);
-        const glm::vec2 tex = bilerp(&ControlPoint::tex);
-        const glm::vec3 normal = bilerp(&ControlPoint::normal);
+        pipeline::Vec3<F> position = bilerp(&ControlPoint::position);
+        const pipeline::Vec2<F> tex = bilerp(&ControlPoint::tex);
+        const pipeline::Vec3<F> normal = bilerp(&ControlPoint::normal);
         // "Samples the heightmap and offsets the position of the plane by the colour value of
         // the heightmap multiplied by a modifier."
         position.y += heightmap.height(tex);
         // "Sets the position of the vertex (for light direction calculation) to the vertex
         // position found earlier (stored as Position3D)": in world space, so that lighting in
         // the pixel shader sees the true surface point.
-        const glm::vec4 world = matrices.world * glm::vec4(position, 1.0f);
-        return {matrices.projection * (matrices.view * world), glm::vec3(world), tex, world_normal(matrices, normal)};
+        const pipeline::Vec4<F> world = matrices.world * pipeline::Vec4<F>(position.x, position.y, position.z, F(1.0f));
+        return {matrices.projection * (matrices.view * world), pipeline::Vec3<F>(world.x, world.y, world.z), tex,
+                world_normal(matrices, normal)};
     }
 
     /// Throws std::invalid_argument naming the shader and the bad value: non-finite matrices,

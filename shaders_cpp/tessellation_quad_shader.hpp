@@ -117,14 +117,16 @@ struct TessellationQuadShader : TerrainTessellation {
         glm::vec3 attenuation{1.0f, 0.0f, 0.0f};       ///< a point light's constant, linear, quadratic terms
     };
 
-    /// The domain stage's output and the geometry stage's input.
-    struct DomainOut {
-        glm::vec4 position;             ///< SV_Position (clip space)
-        glm::vec2 tex;                  ///< TEXCOORD0, the plane's (0, 0) .. (1, 1)
-        glm::vec3 normal;               ///< world space; the geometry stage replaces it
-        glm::vec3 position3D;           ///< world space
-        glm::vec4 light_view_position;  ///< light 0's clip space, for the shadow map
+    /// The domain stage's output and the geometry stage's input, over the lane type F.
+    template <class F>
+    struct DomainOutT {
+        pipeline::Vec4<F> position;             ///< SV_Position (clip space)
+        pipeline::Vec2<F> tex;                  ///< TEXCOORD0, the plane's (0, 0) .. (1, 1)
+        pipeline::Vec3<F> normal;               ///< world space; the geometry stage replaces it
+        pipeline::Vec3<F> position3D;           ///< world space
+        pipeline::Vec4<F> light_view_position;  ///< light 0's clip space, for the shadow map
     };
+    using DomainOut = DomainOutT<float>;  ///< one lane
     /// The geometry stage's output and the pixel stage's input: DomainOut with the face frame,
     /// over the lane type F.
     template <class F>
@@ -153,10 +155,14 @@ struct TessellationQuadShader : TerrainTessellation {
     float texture_repeat = 8.0f;  ///< the colour texture repeats this many times across the plane
     TangentRule tangent_rule = TangentRule::Plane;  ///< the geometry stage's frame
 
-    /// The domain shader: the shared surface point, plus light 0's clip-space position.
-    DomainOut domain(const TessellationFactors&, const glm::vec2& uv, const OutputPatch& patch) const {
-        const TerrainPoint p = surface_point(uv, patch);
-        return {p.clip, p.tex, p.normal, p.world, to_light_clip(light_matrices, glm::vec4(p.world, 1.0f))};
+    /// The domain shader (one location, or N): the shared surface point, plus light 0's
+    /// clip-space position.
+    template <pipeline::LaneVector<2> UV>
+    DomainOutT<pipeline::LaneOf<UV>> domain(const TessellationFactors&, const UV& uv, const OutputPatch& patch) const {
+        using F = pipeline::LaneOf<UV>;
+        const TerrainPointT<F> p = surface_point(uv, patch);
+        return {p.clip, p.tex, p.normal, p.world,
+                to_light_clip(light_matrices, pipeline::Vec4<F>(p.world.x, p.world.y, p.world.z, F(1.0f)))};
     }
 
     /// The geometry shader: each triangle unchanged, with the normal map's frame (tangent_rule).
