@@ -2,7 +2,8 @@
 // - BM_DomainStage: domain points per second of the terrain's domain stage over one patch's
 //   points (a patch of the 100 x 100 grid under the default camera, all factors `factor`): the
 //   scene pass's TessellationQuadShader::domain (range(0) = 0; displaced surface point, world
-//   position, light 0's clip position) and the depth passes' DepthShader::domain (1);
+//   position, light 0's clip position) and the depth passes' DepthShader::domain (1), through
+//   pipeline::run_domain_stage on one lane (lanes:1) or the native width (lanes:0);
 // - BM_TriangleSetup: triangle setups per second, raster::SetupBuffer::add_triangle (facing,
 //   fixed-point edge functions, bounds, interpolation planes) for 100k small screen triangles
 //   carrying `attributes` floats each (0: the shadow pass; 18: the terrain's pixel input);
@@ -14,6 +15,7 @@
 
 #include <cstdint>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -38,7 +40,8 @@ namespace {
 
 constexpr int width = 1280, height = 720;
 
-/// One patch's domain points through `shader.domain`, all factors `factor`.
+/// One patch's domain points through the domain stage, all factors `factor`, on one lane
+/// (range(2) = 1) or the native width (0).
 template <class Shader>
 void domain_stage(benchmark::State& st, Shader& shader, float factor) {
     const scene::Assets assets = scene::generate_assets();
@@ -65,19 +68,21 @@ void domain_stage(benchmark::State& st, Shader& shader, float factor) {
     pipeline::tessellate(Shader::tessellation_domain, Shader::partitioning, Shader::output_topology, factors.edges,
                          factors.inside, tessellated);
     using DomainOut = decltype(shader.domain(factors, glm::vec2(0.0f), out));
+    using VOut = std::remove_cvref_t<decltype(in[0])>;
     std::vector<DomainOut> results(tessellated.points.size());
+    const pipeline::LaneWidth lanes = st.range(2) == 1 ? pipeline::LaneWidth::one : pipeline::native_lane_width();
     for (auto _ : st) {
-        for (std::size_t i = 0; i < tessellated.points.size(); ++i) {
-            results[i] = shader.domain(factors, glm::vec2(tessellated.points[i]), out);
-        }
+        pipeline::run_domain_stage<Shader, VOut>(lanes, shader, factors, out,
+                                                 std::span<const glm::vec3>(tessellated.points), results.data());
         benchmark::DoNotOptimize(results.data());
         benchmark::ClobberMemory();
     }
     st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(tessellated.points.size()));
     st.counters["points/patch"] = double(tessellated.points.size());
+    st.counters["lanes"] = double(int(lanes));
 }
 
-/// args: shader (0 TessellationQuadShader, 1 DepthShader), factor.
+/// args: shader (0 TessellationQuadShader, 1 DepthShader), factor, lanes (1 one lane, 0 native).
 void BM_DomainStage(benchmark::State& st) {
     const float factor = float(st.range(1));
     if (st.range(0) == 0) {
@@ -90,7 +95,9 @@ void BM_DomainStage(benchmark::State& st) {
         domain_stage(st, depth, factor);
     }
 }
-BENCHMARK(BM_DomainStage)->ArgsProduct({{0, 1}, {2, 16, 64}})->ArgNames({"depth_shader", "factor"});
+BENCHMARK(BM_DomainStage)
+    ->ArgsProduct({{0, 1}, {2, 16, 64}, {1, 0}})
+    ->ArgNames({"depth_shader", "factor", "lanes"});
 
 /// 100k right triangles with legs of 4.5 pixels (about 10 pixels each) on a grid over the
 /// screen, clockwise (front-facing), in clip space (w = 1), each vertex followed by

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "pipeline/back_end.hpp"
+#include "pipeline/front_end.hpp"
 #include "pipeline/lanes.hpp"
 #include "pipeline/pipeline.hpp"
 #include "pipeline/texture.hpp"
@@ -414,6 +415,98 @@ TEMPLATE_TEST_CASE_SIG("The depth, snow, light, shadow and terrain shaders on la
     // The snow's test saw lanes kept and lanes discarded.
     CHECK(snow_kept > 0);
     CHECK(snow_kept < snow_lanes);
+}
+
+/// The domain stage of `shader` over `points` on `width` lanes, byte-compared with one-lane
+/// calls on the same points.
+template <class Shader>
+void check_domain_lanes(const Shader& shader, pipeline::LaneWidth width, const shaders::TessellationFactors& factors,
+                        const typename Shader::OutputPatch& patch, const std::vector<glm::vec3>& points) {
+    using DomainOut = typename pipeline::TessellationTypes<Shader, shaders::VertexIn>::DomainOut;
+    std::vector<DomainOut> wide(points.size() + 1);
+    std::memset(static_cast<void*>(wide.data()), 0x5a, wide.size() * sizeof(DomainOut));
+    pipeline::run_domain_stage<Shader, shaders::VertexIn>(width, shader, factors, patch, std::span(points), wide.data());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        INFO("point " << i << " of " << points.size() << ", lanes " << int(width));
+        const DomainOut one = shader.domain(factors, glm::vec2(points[i]), patch);
+        CHECK(std::memcmp(&one, &wide[i], sizeof one) == 0);
+    }
+    // The last batch's padding lanes are not stored.
+    const std::vector<unsigned char> untouched(sizeof(DomainOut), 0x5a);
+    CHECK(std::memcmp(&wide[points.size()], untouched.data(), sizeof(DomainOut)) == 0);
+}
+
+TEMPLATE_TEST_CASE_SIG("The terrain's domain stages on lanes match their one-lane calls, tail batches included",
+                       "[lanes][shaders][tessellation]", ((int N), N), 4, 8, 16) {
+    const auto width = pipeline::LaneWidth(N);
+    // A heightmap of values that differ per texel, read bilinearly at level 0 between texels.
+    raster::Surface heights(37, 23, raster::Format::R8_UNORM);
+    Floats f;
+    for (int y = 0; y < heights.height(); ++y)
+        for (int x = 0; x < heights.width(); ++x) heights.store(x, y, glm::vec4(f.next(0.0f, 1.0f)));
+    shaders::TessellationQuadShader terrain;
+    terrain.heightmap.texture = heights;
+    terrain.heightmap.scale = 3.5f;
+    terrain.matrices.world = glm::mat4(1.0f, 0.1f, 0.0f, 0.0f, -0.2f, 0.9f, 0.3f, 0.0f, 0.0f, 0.1f, 1.1f, 0.0f, 0.5f,
+                                       -1.0f, 2.0f, 1.0f);
+    terrain.matrices.view = glm::mat4(0.9f, 0.0f, 0.1f, 0.0f, 0.0f, 1.0f, 0.2f, 0.0f, -0.1f, 0.0f, 0.8f, 0.0f, 0.0f,
+                                      -2.0f, -6.0f, 1.0f);
+    terrain.light_matrices.light_view = terrain.matrices.view;
+    terrain.light_matrices.light_projection = glm::mat4(0.05f);
+    shaders::DepthShader depth;
+    static_cast<shaders::TerrainTessellation&>(depth) = static_cast<const shaders::TerrainTessellation&>(terrain);
+    shaders::TessellationFactors factors{};
+    typename shaders::TessellationQuadShader::OutputPatch patch;
+    for (std::size_t c = 0; c < 4; ++c) {
+        const float u = c == 1 || c == 2 ? 1.0f : 0.0f, v = c >= 2 ? 1.0f : 0.0f;
+        patch[c].position = glm::vec3(u * 4.0f + f.next(-0.3f, 0.3f), f.next(-1.0f, 1.0f), v * 4.0f);
+        patch[c].tex = glm::vec2(u * 0.8f + 0.1f, v * 0.7f + 0.2f);
+        // One zero normal: the interpolated normal's normalisation meets 0 near that corner.
+        patch[c].normal = c == 3 ? glm::vec3(0.0f) : glm::vec3(f.next(-1, 1), f.next(0.2f, 1), f.next(-1, 1));
+    }
+    // Point counts below, at and past the width and not a multiple of it; the tessellator's
+    // points (0 .. 1) and points between them.
+    for (const int count : {1, N - 1, N, N + 3, 3 * N + 5}) {
+        std::vector<glm::vec3> points;
+        for (int i = 0; i < count; ++i) {
+            points.emplace_back(i == 0 ? 0.0f : f.next(0.0f, 1.0f), i == 1 ? 1.0f : f.next(0.0f, 1.0f), 0.0f);
+        }
+        if (points.empty()) continue;
+        check_domain_lanes(terrain, width, factors, patch, points);
+        check_domain_lanes(depth, width, factors, patch, points);
+    }
+}
+
+TEMPLATE_TEST_CASE_SIG("Level-0 bilinear and point SampleLevel on lanes at extreme coordinates match one lane",
+                       "[lanes][texture]", ((int N), N), 4, 8, 16) {
+    const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    const float extremes[] = {inf,     -inf,  nan,  1e30f, -1e30f, 8388608.5f, -8388607.5f, 16777216.0f,
+                              -1e-30f, 1e-45f, 10.0f, -10.0f, 9.99f, 1.0f,       -0.0f,        0.5f};
+    using pipeline::TextureAddressMode;
+    for (const auto format : {raster::Format::R8_UNORM, raster::Format::R8G8B8A8_UNORM}) {
+        const raster::Surface level = pattern(13, 7, format);
+        const pipeline::TextureView view(level);
+        for (const auto filter : {pipeline::Filter::MinMagMipLinear, pipeline::Filter::MinMagMipPoint}) {
+            for (const auto address : {TextureAddressMode::Clamp, TextureAddressMode::Wrap}) {
+                pipeline::SamplerState sampler;
+                sampler.filter = filter;
+                sampler.address_u = sampler.address_v = address;
+                for (int shift = 0; shift < 16; ++shift) {
+                    LaneVec<2, Lanes<N>> uv;
+                    for (int i = 0; i < N; ++i) {
+                        uv.x[i] = extremes[std::size_t(i + shift) % 16];
+                        uv.y[i] = extremes[std::size_t(3 * i + shift + 5) % 16];
+                    }
+                    const LaneVec<4, Lanes<N>> wide = view.SampleLevel(sampler, uv, 0.0f);
+                    for (int i = 0; i < N; ++i) {
+                        INFO("format " << raster::format_name(format) << ", filter " << int(filter) << ", address "
+                                       << int(address) << ", uv " << uv.x[i] << ", " << uv.y[i]);
+                        CHECK(same_bits(pipeline::lane(wide, i), view.SampleLevel(sampler, pipeline::lane(uv, i), 0.0f)));
+                    }
+                }
+            }
+        }
+    }
 }
 
 TEMPLATE_TEST_CASE_SIG("log2, exp2 and pow on lanes: one implementation, accurate, D3D11's special values",
