@@ -73,110 +73,152 @@ T* scratch_array(std::vector<std::byte>& bytes, std::size_t n) {
     return reinterpret_cast<T*>(bytes.data());
 }
 
-/// The vertex stage: out[i] = shader.vertex(vertices[shade[i]]), in parallel pieces.
-template <class Shader, class Vertex, class VOut>
-void run_vertex_stage(raster::ThreadPool& pool, const Shader& shader, std::span<const Vertex> vertices,
-                      std::span<const std::uint32_t> shade, VOut* out) {
-    pool.parallel_for((shade.size() + vertices_per_chunk - 1) / vertices_per_chunk, [&](std::size_t piece, int) {
-        const std::size_t end = std::min(shade.size(), (piece + 1) * vertices_per_chunk);
-        for (std::size_t i = piece * vertices_per_chunk; i < end; ++i) out[i] = shader.vertex(vertices[shade[i]]);
-    });
+// ---------------------------------------------------------------------------------------------
+// The vertex and domain stages on lanes. A stage written once over a lane type takes T<Lanes<N>>
+// and returns U<Lanes<N>> where its one-lane form takes T<float> and returns U<float>
+// (RebindLanes): float k of lane i's struct is lane i of float k of the wide struct.
+
+/// Whether Wide is One's struct template over Lanes<N>, laid out as N Ones' floats member by member.
+template <class Wide, class One, int N>
+concept LanesOf = !std::is_void_v<Wide> && std::same_as<Wide, RebindLanes<One, Lanes<N>>> &&
+                  sizeof(Wide) == sizeof(One) * std::size_t(N) && sizeof(One) % sizeof(float) == 0;
+
+/// The wide struct of N lanes, lane i from pick(i) for i < count (count <= N); lanes past count
+/// repeat pick(count - 1), so that they compute on real inputs (no NaN or trap), and are dropped.
+template <int N, class One, class Pick>
+RebindLanes<One, Lanes<N>> gather_lanes(int count, const Pick& pick) {
+    constexpr int floats = int(sizeof(One) / sizeof(float));
+    float across[floats][N];  // float k of lane i at [k][i]
+    for (int i = 0; i < N; ++i) {
+        float one[floats];
+        std::memcpy(one, static_cast<const void*>(&pick(i < count ? i : count - 1)), sizeof one);
+        for (int k = 0; k < floats; ++k) across[k][i] = one[k];
+    }
+    RebindLanes<One, Lanes<N>> wide;
+    std::memcpy(static_cast<void*>(&wide), across, sizeof across);
+    return wide;
 }
 
-// ---------------------------------------------------------------------------------------------
-// The domain stage on lanes.
-
-/// Whether S's domain stage runs on N lanes: domain(constants, LaneVec<K, Lanes<N>> location,
-/// patch) returns the one-lane output's struct template over Lanes<N> (DomainOut = T<float>,
-/// T<Lanes<N>> laid out as N DomainOuts' floats, member by member).
-template <class S, class VOut, int N>
-concept HasLaneDomainStage = HasTessellation<S, VOut> && requires {
-    typename RebindLanes<typename TessellationTypes<S, VOut>::DomainOut, Lanes<N>>;
-} && !std::is_void_v<RebindLanes<typename TessellationTypes<S, VOut>::DomainOut, Lanes<N>>> &&
-    sizeof(RebindLanes<typename TessellationTypes<S, VOut>::DomainOut, Lanes<N>>) ==
-        sizeof(typename TessellationTypes<S, VOut>::DomainOut) * std::size_t(N) &&
-    requires(const S& s, const typename TessellationTypes<S, VOut>::Constants& c,
-             const LaneVec<TessellationTypes<S, VOut>::Location::length(), Lanes<N>>& location,
-             const typename TessellationTypes<S, VOut>::Output& patch) {
-        {
-            s.domain(c, location, patch)
-        } -> std::same_as<RebindLanes<typename TessellationTypes<S, VOut>::DomainOut, Lanes<N>>>;
-    };
-
-/// out[i] = shader.domain(constants, points[i], patch) for every point, N points a call: the
-/// same bits as one at a time (every lane computes what the one-lane call computes, in the
-/// same order). The last call's missing lanes repeat its last point, and are not stored.
-template <class Shader, class VOut, int N>
-void domain_lanes(const Shader& shader, const typename TessellationTypes<Shader, VOut>::Constants& constants,
-                  const typename TessellationTypes<Shader, VOut>::Output& patch, std::span<const glm::vec3> points,
-                  typename TessellationTypes<Shader, VOut>::DomainOut* out) {
-    using TT = TessellationTypes<Shader, VOut>;
-    using DOut = typename TT::DomainOut;
-    constexpr int components = TT::Location::length();
-    constexpr int stride = int(sizeof(DOut) / sizeof(float));
-    LaneVec<components, Lanes<N>> location;
-    for (std::size_t first = 0; first < points.size(); first += std::size_t(N)) {
-        const int count = int(std::min<std::size_t>(std::size_t(N), points.size() - first));
-        for (int i = 0; i < N; ++i) {
-            const glm::vec3& p = points[first + std::size_t(i < count ? i : count - 1)];
-            for (int c = 0; c < components; ++c) location[c][i] = p[c];
-        }
-        const auto wide = shader.domain(constants, location, patch);
-        float across[stride][N];  // member float k of lane i at [k][i]
-        std::memcpy(across, &wide, sizeof across);
-        for (int i = 0; i < count; ++i) {
-            float one[stride];
-            for (int k = 0; k < stride; ++k) one[k] = across[k][i];
-            std::memcpy(static_cast<void*>(&out[first + std::size_t(i)]), one, sizeof one);
-        }
+/// out[0 .. count) = lanes 0 .. count of `wide`.
+template <int N, class One>
+void scatter_lanes(const RebindLanes<One, Lanes<N>>& wide, int count, One* out) {
+    constexpr int floats = int(sizeof(One) / sizeof(float));
+    float across[floats][N];
+    std::memcpy(across, static_cast<const void*>(&wide), sizeof across);
+    for (int i = 0; i < count; ++i) {
+        float one[floats];
+        for (int k = 0; k < floats; ++k) one[k] = across[k][i];
+        std::memcpy(static_cast<void*>(&out[i]), one, sizeof one);
     }
 }
 
-// A kernel per instruction set, as the back end's (pipeline/lanes.hpp, TESSERA_LANES16_TARGET).
-// ThreadSanitizer builds use the portable form (raster/rasterize.hpp's TESSERA_AVX2_CLONES).
+// A kernel per instruction set, as the back end's (pipeline/lanes.hpp, TESSERA_LANES16_TARGET):
+// flatten inlines the stage's lane code into the kernel, compiled for that ISA. ThreadSanitizer
+// builds use the portable form (raster/rasterize.hpp's TESSERA_AVX2_CLONES).
 
-/// domain_lanes with 8 lanes for AVX2.
-template <class Shader, class VOut>
-[[gnu::target(TESSERA_LANES8_TARGET)]] [[gnu::flatten]] void domain_lanes8_avx2(
-    const Shader& shader, const typename TessellationTypes<Shader, VOut>::Constants& constants,
-    const typename TessellationTypes<Shader, VOut>::Output& patch, std::span<const glm::vec3> points,
-    typename TessellationTypes<Shader, VOut>::DomainOut* out) {
-    domain_lanes<Shader, VOut, 8>(shader, constants, patch, points, out);
+/// The body's 8-lane call compiled for AVX2.
+template <class Body>
+[[gnu::target(TESSERA_LANES8_TARGET)]] [[gnu::flatten]] void lanes8_avx2(const Body& body) {
+    body.template operator()<8>();
 }
-/// domain_lanes with 16 lanes for AVX-512.
-template <class Shader, class VOut>
-[[gnu::target(TESSERA_LANES16_TARGET)]] [[gnu::flatten]] void domain_lanes16_avx512(
-    const Shader& shader, const typename TessellationTypes<Shader, VOut>::Constants& constants,
-    const typename TessellationTypes<Shader, VOut>::Output& patch, std::span<const glm::vec3> points,
-    typename TessellationTypes<Shader, VOut>::DomainOut* out) {
-    domain_lanes<Shader, VOut, 16>(shader, constants, patch, points, out);
+/// The body's 16-lane call compiled for AVX-512.
+template <class Body>
+[[gnu::target(TESSERA_LANES16_TARGET)]] [[gnu::flatten]] void lanes16_avx512(const Body& body) {
+    body.template operator()<16>();
 }
 
-/// The domain stage over one patch's points on `width` lanes where the shader has a lane domain
-/// stage (the native kernel where the CPU runs it, else the portable one: the same bits), else
-/// one point at a time.
+/// The body's call on `width` lanes (4, 8 or 16; `body.template operator()` of that width): the
+/// native kernel where the CPU runs it, else the portable one (the same bits). Not for
+/// LaneWidth::one.
+template <class Body>
+void run_on_lanes(LaneWidth width, const Body& body) {
+    [[maybe_unused]] const bool native = lane_width_native(width);
+    switch (width) {
+    case LaneWidth::sixteen:
+#if !defined(__SANITIZE_THREAD__)
+        if (native) return lanes16_avx512(body);
+#endif
+        return body.template operator()<16>();
+    case LaneWidth::eight:
+#if !defined(__SANITIZE_THREAD__)
+        if (native) return lanes8_avx2(body);
+#endif
+        return body.template operator()<8>();
+    case LaneWidth::four: return body.template operator()<4>();
+    case LaneWidth::one: return;
+    }
+}
+
+/// Whether S's vertex stage runs on N lanes of Vertex: vertex(RebindLanes<Vertex, Lanes<N>>)
+/// returns RebindLanes<VOut, Lanes<N>>.
+template <class S, class Vertex, class VOut, int N>
+concept HasLaneVertexStage = LanesOf<RebindLanes<Vertex, Lanes<N>>, Vertex, N> &&
+                             requires(const S& s, const RebindLanes<Vertex, Lanes<N>>& in) {
+                                 { s.vertex(in) } -> LanesOf<VOut, N>;
+                             };
+
+/// Whether S's domain stage runs on N lanes: domain(constants, LaneVec<K, Lanes<N>> location,
+/// patch) returns RebindLanes<DomainOut, Lanes<N>>.
+template <class S, class VOut, int N>
+concept HasLaneDomainStage =
+    HasTessellation<S, VOut> && requires(const S& s, const typename TessellationTypes<S, VOut>::Constants& c,
+                                         const LaneVec<TessellationTypes<S, VOut>::Location::length(), Lanes<N>>& uv,
+                                         const typename TessellationTypes<S, VOut>::Output& patch) {
+        { s.domain(c, uv, patch) } -> LanesOf<typename TessellationTypes<S, VOut>::DomainOut, N>;
+    };
+
+/// The vertex stage: out[i] = shader.vertex(vertices[shade[i]]), in parallel pieces, N vertices
+/// a call where the shader has a lane vertex stage and `width` is not one (the same bits as one
+/// at a time: every lane computes what the one-lane call computes, in the same order).
+template <class Shader, class Vertex, class VOut>
+void run_vertex_stage(LaneWidth width, raster::ThreadPool& pool, const Shader& shader, std::span<const Vertex> vertices,
+                      std::span<const std::uint32_t> shade, VOut* out) {
+    pool.parallel_for((shade.size() + vertices_per_chunk - 1) / vertices_per_chunk, [&](std::size_t piece, int) {
+        const std::size_t begin = piece * vertices_per_chunk;
+        const std::size_t end = std::min(shade.size(), begin + vertices_per_chunk);
+        if constexpr (HasLaneVertexStage<Shader, Vertex, VOut, 4> && HasLaneVertexStage<Shader, Vertex, VOut, 8> &&
+                      HasLaneVertexStage<Shader, Vertex, VOut, 16>) {
+            if (width != LaneWidth::one) {
+                return run_on_lanes(width, [&]<int N>() {
+                    for (std::size_t first = begin; first < end; first += std::size_t(N)) {
+                        const int count = int(std::min<std::size_t>(std::size_t(N), end - first));
+                        const auto in = gather_lanes<N, Vertex>(count, [&](int i) -> const Vertex& {
+                            return vertices[shade[first + std::size_t(i)]];
+                        });
+                        scatter_lanes<N, VOut>(shader.vertex(in), count, out + first);
+                    }
+                });
+            }
+        }
+        for (std::size_t i = begin; i < end; ++i) out[i] = shader.vertex(vertices[shade[i]]);
+    });
+}
+
+/// The domain stage over one patch's points: out[i] = shader.domain(constants, points[i], patch),
+/// N points a call where the shader has a lane domain stage and `width` is not one (the same
+/// bits as one at a time).
 template <class Shader, class VOut>
 void run_domain_stage(LaneWidth width, const Shader& shader,
                       const typename TessellationTypes<Shader, VOut>::Constants& constants,
                       const typename TessellationTypes<Shader, VOut>::Output& patch, std::span<const glm::vec3> points,
                       typename TessellationTypes<Shader, VOut>::DomainOut* out) {
     using TT = TessellationTypes<Shader, VOut>;
+    constexpr int components = TT::Location::length();
     if constexpr (HasLaneDomainStage<Shader, VOut, 4> && HasLaneDomainStage<Shader, VOut, 8> &&
                   HasLaneDomainStage<Shader, VOut, 16>) {
-        [[maybe_unused]] const bool native = lane_width_native(width);
-        switch (width) {
-        case LaneWidth::sixteen:
-#if !defined(__SANITIZE_THREAD__)
-            if (native) return domain_lanes16_avx512<Shader, VOut>(shader, constants, patch, points, out);
-#endif
-            return domain_lanes<Shader, VOut, 16>(shader, constants, patch, points, out);
-        case LaneWidth::eight:
-#if !defined(__SANITIZE_THREAD__)
-            if (native) return domain_lanes8_avx2<Shader, VOut>(shader, constants, patch, points, out);
-#endif
-            return domain_lanes<Shader, VOut, 8>(shader, constants, patch, points, out);
-        case LaneWidth::four: return domain_lanes<Shader, VOut, 4>(shader, constants, patch, points, out);
-        case LaneWidth::one: break;
+        if (width != LaneWidth::one) {
+            return run_on_lanes(width, [&]<int N>() {
+                LaneVec<components, Lanes<N>> location;
+                for (std::size_t first = 0; first < points.size(); first += std::size_t(N)) {
+                    const int count = int(std::min<std::size_t>(std::size_t(N), points.size() - first));
+                    for (int i = 0; i < N; ++i) {
+                        const glm::vec3& p = points[first + std::size_t(i < count ? i : count - 1)];
+                        for (int c = 0; c < components; ++c) location[c][i] = p[c];
+                    }
+                    scatter_lanes<N, typename TT::DomainOut>(shader.domain(constants, location, patch), count,
+                                                             out + first);
+                }
+            });
         }
     }
     for (std::size_t i = 0; i < points.size(); ++i) {

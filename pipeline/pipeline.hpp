@@ -196,7 +196,7 @@ DrawStats Renderer::draw_checked(const Shader& shader, std::span<const Vertex> v
     assemble(state.topology, indices, args, vertices.size(), assembly_);
     // Vertex stage: once per distinct index.
     VOut* shaded = scratch_array<VOut>(shaded_, assembly_.shade.size());
-    run_vertex_stage(pool_, shader, vertices, std::span<const std::uint32_t>(assembly_.shade), shaded);
+    run_vertex_stage(lanes_, pool_, shader, vertices, std::span<const std::uint32_t>(assembly_.shade), shaded);
     stats.vertices_shaded = assembly_.shade.size();
 
     // Hull, tessellator, domain, geometry, clip and setup, in chunks of a fixed size.

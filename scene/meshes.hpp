@@ -14,14 +14,19 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "pipeline/lanes.hpp"
+
 namespace tessera::scene {
 
-/// The seed's VertexIn: position, texture coordinate, normal. Floats only.
-struct MeshVertex {
-    glm::vec3 position;  ///< object space
-    glm::vec2 tex;       ///< texture coordinate
-    glm::vec3 normal;    ///< object space, unit
+/// The seed's VertexIn: position, texture coordinate, normal, over the lane type F (floats only):
+/// the lane vertex stage reads N vertices as one MeshVertexT<pipeline::Lanes<N>>.
+template <class F>
+struct MeshVertexT {
+    pipeline::Vec3<F> position;  ///< object space
+    pipeline::Vec2<F> tex;       ///< texture coordinate
+    pipeline::Vec3<F> normal;    ///< object space, unit
 };
+using MeshVertex = MeshVertexT<float>;  ///< one vertex
 static_assert(std::is_trivially_copyable_v<MeshVertex>);
 static_assert(sizeof(MeshVertex) == 8 * sizeof(float));
 

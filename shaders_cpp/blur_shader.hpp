@@ -71,12 +71,14 @@ struct BlurShader {
     float depth_threshold = 0.95f;    ///< a centre depth below this keeps its own colour (docs/scene.md)
 
     /// The vertex shader: the clip position and the taps tex + k / screen_size, k = -4 .. 4.
-    template <MeshVertexLike V>
-    PixelIn vertex(const V& in) const {
-        PixelIn out;
+    template <MeshVertexLanes V>
+    PixelInT<VertexLane<V>> vertex(const V& in) const {
+        using F = VertexLane<V>;
+        using Vec2 = pipeline::Vec2<F>;
+        PixelInT<F> out;
         // "Sets the output position to the input position multiplied by the world, view and
         // projection matrices."
-        out.position = to_clip(matrices, in.position);
+        out.position = to_clip(matrices, pipeline::Vec3<F>(in.position));
         // "Finds the texel size."
         const float texel_size = 1.0f / screen.screen_size;
         // "Finds the texture coordinates of the nine pixels used in the blur by finding the
@@ -84,7 +86,7 @@ struct BlurShader {
         for (int k = -blur_radius; k <= blur_radius; ++k) {
             const float offset = texel_size * float(k);
             out.tex[k + blur_radius] =
-                in.tex + (Direction == BlurDirection::Horizontal ? glm::vec2(offset, 0.0f) : glm::vec2(0.0f, offset));
+                Vec2(in.tex) + Vec2(Direction == BlurDirection::Horizontal ? glm::vec2(offset, 0.0f) : glm::vec2(0.0f, offset));
         }
         return out;
     }

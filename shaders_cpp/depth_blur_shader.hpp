@@ -28,11 +28,11 @@ struct DepthBlurShader {
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
 
     /// The vertex shader: the clip position, twice.
-    template <MeshVertexLike V>
-    PixelIn vertex(const V& in) const {
+    template <MeshVertexLanes V>
+    PixelInT<VertexLane<V>> vertex(const V& in) const {
         // "Sets the output position to the input position multiplied by the world, view and
         // projection matrices."
-        const glm::vec4 position = to_clip(matrices, in.position);
+        const auto position = to_clip(matrices, pipeline::Vec3<VertexLane<V>>(in.position));
         // "Sets the depth position to the output position."
         return {position, position};
     }

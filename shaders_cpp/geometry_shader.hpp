@@ -79,9 +79,10 @@ struct GeometryShader {
     pipeline::SamplerState sampler = trilinear_sampler(pipeline::TextureAddressMode::Clamp);
 
     /// The vertex shader: "Alters nothing but is a necessary part of the shader pipeline."
-    template <MeshVertexLike V>
-    VertexIn vertex(const V& in) const {
-        return {in.position, in.tex, in.normal};
+    template <MeshVertexLanes V>
+    VertexInT<VertexLane<V>> vertex(const V& in) const {
+        using F = VertexLane<V>;
+        return {pipeline::Vec3<F>(in.position), pipeline::Vec2<F>(in.tex), pipeline::Vec3<F>(in.normal)};
     }
 
     /// The geometry shader: "Receives the camera's position through a vector", builds the

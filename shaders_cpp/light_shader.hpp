@@ -76,19 +76,20 @@ struct LightShader {
     pipeline::SamplerState sampler = trilinear_sampler(pipeline::TextureAddressMode::Wrap);
 
     /// The vertex shader: clip and world positions, the world normal and the view direction.
-    template <MeshVertexLike V>
-    PixelIn vertex(const V& in) const {
-        PixelIn out;
+    template <MeshVertexLanes V>
+    PixelInT<VertexLane<V>> vertex(const V& in) const {
+        using F = VertexLane<V>;
+        PixelInT<F> out;
         // "Sets the output position to the input position multiplied by the world, view and
         // projection matrices."
-        const glm::vec4 world = matrices.world * glm::vec4(in.position, 1.0f);
+        const pipeline::Vec4<F> world = matrices.world * point4(pipeline::Vec3<F>(in.position));
         out.position = matrices.projection * (matrices.view * world);
-        out.tex = in.tex;
+        out.tex = pipeline::Vec2<F>(in.tex);
         // "Multiplies the normal by the world matrix" (normalised, as the TextureShader does).
-        out.normal = world_normal(matrices, in.normal);
+        out.normal = world_normal(matrices, pipeline::Vec3<F>(in.normal));
         // "Sets the position of the vertex in world space to the input position multiplied by
         // the world matrix."
-        out.world_position = glm::vec3(world);
+        out.world_position = pipeline::Vec3<F>(world.x, world.y, world.z);
         // "Find the view direction as the camera position minus the world space position."
         out.view_direction = camera.camera_position - out.world_position;
         return out;

@@ -28,12 +28,15 @@
 /// constant buffers as plain structs, and the helpers they share (shaders_cpp/README.md).
 namespace tessera::shaders {
 
-/// The seed's VertexInputType: the layout of scene::MeshVertex (position, tex, normal).
-struct VertexIn {
-    glm::vec3 position;  ///< POSITION, in object space
-    glm::vec2 tex;       ///< TEXCOORD0
-    glm::vec3 normal;    ///< NORMAL, in object space
+/// The seed's VertexInputType: the layout of scene::MeshVertex (position, tex, normal), over
+/// the lane type F.
+template <class F>
+struct VertexInT {
+    pipeline::Vec3<F> position;  ///< POSITION, in object space
+    pipeline::Vec2<F> tex;       ///< TEXCOORD0
+    pipeline::Vec3<F> normal;    ///< NORMAL, in object space
 };
+using VertexIn = VertexInT<float>;  ///< one lane
 static_assert(std::is_trivially_copyable_v<VertexIn> && sizeof(VertexIn) == 8 * sizeof(float));
 
 /// Any vertex with the members of VertexIn (scene::MeshVertex, VertexIn): the vertex stages
@@ -44,6 +47,22 @@ concept MeshVertexLike = std::is_trivially_copyable_v<V> && requires(const V& v)
     { v.tex } -> std::convertible_to<glm::vec2>;
     { v.normal } -> std::convertible_to<glm::vec3>;
 };
+
+/// N lanes of mesh vertices (VertexInT<Lanes<N>>, scene::MeshVertexT<Lanes<N>>), for the lane
+/// vertex stages.
+template <class V>
+concept MeshVertexWide = requires(const V& v) {
+    requires pipeline::LaneVector<std::remove_cvref_t<decltype(v.position)>, 3>;
+    requires std::same_as<std::remove_cvref_t<decltype(v.tex)>, pipeline::Vec2<pipeline::LaneOf<decltype(v.position)>>>;
+    requires std::same_as<std::remove_cvref_t<decltype(v.normal)>, pipeline::Vec3<pipeline::LaneOf<decltype(v.position)>>>;
+    requires !std::same_as<pipeline::LaneOf<decltype(v.position)>, float>;
+};
+/// One mesh vertex or N lanes of them: what the vertex stages take, written once.
+template <class V>
+concept MeshVertexLanes = MeshVertexLike<V> || MeshVertexWide<V>;
+/// The lane type of a MeshVertexLanes: float for one vertex, Lanes<N> for N.
+template <class V>
+using VertexLane = std::conditional_t<MeshVertexWide<V>, pipeline::LaneOf<decltype(std::declval<const V&>().position)>, float>;
 
 /// The seed's MatrixBuffer: "World, view and projection matrices". GLM column-vector matrices:
 /// a point goes to clip space as projection * view * world * p (see pipeline/hlsl.hpp).
@@ -58,9 +77,16 @@ struct CameraBuffer {
     glm::vec3 camera_position{0.0f};  ///< the viewer's eye: view vectors, billboards, tessellation distance
 };
 
-/// projection * view * world * (p, 1).
-inline glm::vec4 to_clip(const MatrixBuffer& m, const glm::vec3& p) {
-    return m.projection * (m.view * (m.world * glm::vec4(p, 1.0f)));
+/// (p, 1) for a 3-vector of one lane or N.
+template <pipeline::LaneVector<3> V>
+pipeline::Vec4<pipeline::LaneOf<V>> point4(const V& p) {
+    return pipeline::Vec4<pipeline::LaneOf<V>>(p.x, p.y, p.z, pipeline::LaneOf<V>(1.0f));
+}
+
+/// projection * view * world * (p, 1), on one lane or N.
+template <pipeline::LaneVector<3> V>
+pipeline::Vec4<pipeline::LaneOf<V>> to_clip(const MatrixBuffer& m, const V& p) {
+    return m.projection * (m.view * (m.world * point4(p)));
 }
 
 /// A clip position's z / w as grey, alpha 1, on one lane or N: the colour of the depth shaders

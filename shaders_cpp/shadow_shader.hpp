@@ -64,22 +64,23 @@ struct ShadowShader {
     pipeline::SamplerState sampler = trilinear_sampler(pipeline::TextureAddressMode::Wrap);
 
     /// The vertex shader: clip position, light 0's clip position, world normal, light vector.
-    template <MeshVertexLike V>
-    PixelIn vertex(const V& in) const {
-        PixelIn out;
-        const glm::vec4 world = matrices.world * glm::vec4(in.position, 1.0f);
+    template <MeshVertexLanes V>
+    PixelInT<VertexLane<V>> vertex(const V& in) const {
+        using F = VertexLane<V>;
+        PixelInT<F> out;
+        const pipeline::Vec4<F> world = matrices.world * point4(pipeline::Vec3<F>(in.position));
         // "Sets the output position to the input position multiplied by the world, view and
         // projection matrices."
         out.position = matrices.projection * (matrices.view * world);
         // "Sets the light view position to the input position multiplied by the world, (light)
         // view and projection matrices."
         out.light_view_position = to_light_clip(light_matrices, world);
-        out.tex = in.tex;
+        out.tex = pipeline::Vec2<F>(in.tex);
         // "Multiplies the normal by the world matrix" (normalised).
-        out.normal = world_normal(matrices, in.normal);
+        out.normal = world_normal(matrices, pipeline::Vec3<F>(in.normal));
         // "Sets the position of the vertex in world space ... Sets the light's position to the
         // passed in light position minus the vertex position in world space."
-        out.light_pos = light_position.light_position - glm::vec3(world);
+        out.light_pos = pipeline::Vec3<F>(light_position.light_position) - pipeline::Vec3<F>(world.x, world.y, world.z);
         return out;
     }
 

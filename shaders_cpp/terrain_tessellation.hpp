@@ -94,10 +94,12 @@ struct TerrainTessellation {
     TessellationBuffer tessellation;  ///< the hull's distance rule
     HeightMap heightmap;              ///< read by the hull (factors) and the domain (displacement)
 
-    /// The vertex shader: "Alters nothing but is a necessary part of the shader pipeline."
-    template <MeshVertexLike V>
-    ControlPoint vertex(const V& in) const {
-        return {in.position, in.tex, in.normal};
+    /// The vertex shader (one vertex or N): "Alters nothing but is a necessary part of the shader
+    /// pipeline."
+    template <MeshVertexLanes V>
+    VertexInT<VertexLane<V>> vertex(const V& in) const {
+        using F = VertexLane<V>;
+        return {pipeline::Vec3<F>(in.position), pipeline::Vec2<F>(in.tex), pipeline::Vec3<F>(in.normal)};
     }
 
     /// The hull shader, per control point: passes the patch through.
@@ -188,7 +190,7 @@ struct TerrainTessellation {
         // "Sets the position of the vertex (for light direction calculation) to the vertex
         // position found earlier (stored as Position3D)": in world space, so that lighting in
         // the pixel shader sees the true surface point.
-        const pipeline::Vec4<F> world = matrices.world * pipeline::Vec4<F>(position.x, position.y, position.z, F(1.0f));
+        const pipeline::Vec4<F> world = matrices.world * point4(position);
         return {matrices.projection * (matrices.view * world), pipeline::Vec3<F>(world.x, world.y, world.z), tex,
                 world_normal(matrices, normal)};
     }

@@ -162,7 +162,7 @@ struct TessellationQuadShader : TerrainTessellation {
         using F = pipeline::LaneOf<UV>;
         const TerrainPointT<F> p = surface_point(uv, patch);
         return {p.clip, p.tex, p.normal, p.world,
-                to_light_clip(light_matrices, pipeline::Vec4<F>(p.world.x, p.world.y, p.world.z, F(1.0f)))};
+                to_light_clip(light_matrices, point4(p.world))};
     }
 
     /// The geometry shader: each triangle unchanged, with the normal map's frame (tangent_rule).

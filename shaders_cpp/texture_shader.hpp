@@ -39,16 +39,17 @@ struct TextureShader {
     pipeline::SamplerState sampler = point_clamp_sampler();
 
     /// The vertex shader: the clip position, the texture coordinate and the world normal.
-    template <MeshVertexLike V>
-    PixelIn vertex(const V& in) const {
+    template <MeshVertexLanes V>
+    PixelInT<VertexLane<V>> vertex(const V& in) const {
+        using F = VertexLane<V>;
         // "Sets the w component of the input position to make it four units for the matrix
         // calculations. Sets the output position to the input position multiplied by the world,
         // view and projection matrices."
-        const glm::vec4 position = to_clip(matrices, in.position);
+        const pipeline::Vec4<F> position = to_clip(matrices, pipeline::Vec3<F>(in.position));
         // "Sets the output texture to the input texture."
         // "Sets the output normal to the input normal multiplied by the world matrix.
         // Normalises the output normal."
-        return {position, in.tex, world_normal(matrices, in.normal)};
+        return {position, pipeline::Vec2<F>(in.tex), world_normal(matrices, pipeline::Vec3<F>(in.normal))};
     }
 
     /// The pixel shader: "Receives a texture and a sampler. Samples the colour of the texture at

@@ -17,6 +17,7 @@
 #include "pipeline/lanes.hpp"
 #include "pipeline/pipeline.hpp"
 #include "pipeline/texture.hpp"
+#include "raster/thread_pool.hpp"
 #include "scene/frame.hpp"
 #include "scene/meshes.hpp"
 #include "scene/surface_image.hpp"
@@ -474,6 +475,83 @@ TEMPLATE_TEST_CASE_SIG("The terrain's domain stages on lanes match their one-lan
         if (points.empty()) continue;
         check_domain_lanes(terrain, width, factors, patch, points);
         check_domain_lanes(depth, width, factors, patch, points);
+    }
+}
+
+/// The vertex stage of `shader` over vertices[shade[i]] on `width` lanes (2 threads, pieces of
+/// vertices_per_chunk), byte-compared with one-lane calls; one slot past the end stays untouched.
+template <class Shader>
+void check_vertex_lanes(const Shader& shader, pipeline::LaneWidth width, const std::vector<scene::MeshVertex>& vertices,
+                        const std::vector<std::uint32_t>& shade, raster::ThreadPool& pool) {
+    static_assert(pipeline::HasLaneVertexStage<Shader, scene::MeshVertex, decltype(shader.vertex(vertices[0])), 16>);
+    using VOut = decltype(shader.vertex(vertices[0]));
+    std::vector<VOut> wide(shade.size() + 1);
+    std::memset(static_cast<void*>(wide.data()), 0x5a, wide.size() * sizeof(VOut));
+    pipeline::run_vertex_stage(width, pool, shader, std::span<const scene::MeshVertex>(vertices),
+                               std::span<const std::uint32_t>(shade), wide.data());
+    int mismatches = 0;
+    for (std::size_t i = 0; i < shade.size(); ++i) {
+        const VOut one = shader.vertex(vertices[shade[i]]);
+        mismatches += std::memcmp(&one, &wide[i], sizeof one) != 0;
+    }
+    INFO(pipeline::shader_name<Shader>() << ", lanes " << int(width) << ", " << shade.size() << " vertices");
+    CHECK(mismatches == 0);
+    const std::vector<unsigned char> untouched(sizeof(VOut), 0x5a);
+    CHECK(std::memcmp(&wide[shade.size()], untouched.data(), sizeof(VOut)) == 0);
+}
+
+TEMPLATE_TEST_CASE_SIG("Every vertex stage on lanes matches its one-lane calls, tail batches included",
+                       "[lanes][shaders]", ((int N), N), 4, 8, 16) {
+    const auto width = pipeline::LaneWidth(N);
+    Floats f;
+    std::vector<scene::MeshVertex> vertices(300);
+    for (scene::MeshVertex& v : vertices) {
+        v.position = {f.next(-5, 5), f.next(-5, 5), f.next(-5, 5)};
+        v.tex = {f.next(-0.5f, 1.5f), f.next(-0.5f, 1.5f)};
+        v.normal = {f.next(-1, 1), f.next(-1, 1), f.next(-1, 1)};
+    }
+    vertices[7].normal = glm::vec3(0.0f);  // world_normal's zero case
+    const glm::mat4 world(0.9f, 0.1f, 0.0f, 0.0f, -0.2f, 1.1f, 0.3f, 0.0f, 0.1f, 0.0f, 0.8f, 0.0f, 0.5f, -1.0f, 2.0f, 1.0f);
+    const glm::mat4 view(1.0f, 0.0f, 0.2f, 0.0f, 0.0f, 0.9f, 0.1f, 0.0f, -0.2f, 0.1f, 1.0f, 0.0f, 0.0f, -2.0f, -6.0f, 1.0f);
+    const glm::mat4 projection(1.2f, 0.0f, 0.0f, 0.0f, 0.0f, 2.1f, 0.0f, 0.0f, 0.0f, 0.0f, 1.001f, 1.0f, 0.0f, 0.0f, -0.1f, 0.0f);
+    const auto place = [&](auto& shader) {
+        shader.matrices.world = world;
+        shader.matrices.view = view;
+        shader.matrices.projection = projection;
+    };
+    shaders::HorizontalBlurShader hblur;
+    place(hblur);
+    hblur.screen.screen_size = 1280.0f;
+    shaders::VerticalBlurShader vblur;
+    place(vblur);
+    vblur.screen.screen_size = 719.0f;
+    shaders::DepthBlurShader depth_blur;
+    place(depth_blur);
+    shaders::GeometryShader snow;
+    shaders::LightShader light;
+    place(light);
+    light.camera.camera_position = {0.5f, 6.0f, -10.0f};
+    shaders::ShadowShader cube;
+    place(cube);
+    cube.light_matrices.light_view = view;
+    cube.light_matrices.light_projection = projection;
+    cube.light_position.light_position = {1.0f, 4.0f, -2.0f};
+    shaders::TextureShader texture;
+    place(texture);
+    shaders::TessellationQuadShader terrain;
+    raster::ThreadPool pool(2);
+    // Counts below, at and past the width, across a piece boundary, indices out of order.
+    for (const std::size_t count : {std::size_t(1), std::size_t(N + 3), pipeline::vertices_per_chunk + 5}) {
+        std::vector<std::uint32_t> shade(count);
+        for (std::size_t i = 0; i < count; ++i) shade[i] = std::uint32_t((i * 37 + 11) % vertices.size());
+        check_vertex_lanes(hblur, width, vertices, shade, pool);
+        check_vertex_lanes(vblur, width, vertices, shade, pool);
+        check_vertex_lanes(depth_blur, width, vertices, shade, pool);
+        check_vertex_lanes(snow, width, vertices, shade, pool);
+        check_vertex_lanes(light, width, vertices, shade, pool);
+        check_vertex_lanes(cube, width, vertices, shade, pool);
+        check_vertex_lanes(texture, width, vertices, shade, pool);
+        check_vertex_lanes(terrain, width, vertices, shade, pool);
     }
 }
 
