@@ -53,15 +53,15 @@ struct TileDepth {
     /// The depth test of the covered lanes `mask` of the quad at (x, y), even (lane i at
     /// x + (i & 1), y + (i >> 1)): D3D11's `depth func stored` with the depth clamped to
     /// [min_depth, max_depth]. Returns the lanes that pass; with `write`, stores their depths
-    /// (only theirs: a quad's other lanes may lie outside the tile, another thread's). Four lanes
-    /// at once, the same bits as raster::compare lane by lane.
+    /// (the others keep theirs). Four lanes at once, the same bits as raster::compare lane by lane.
     unsigned test_quad(int x, int y, Lanes<4> z, unsigned mask) const {
         const Lanes<4> d = clamped(z);
         Lanes<4> old;
-        if (x + 1 < target->width() && y + 1 < target->height()) {
+        typedef float pair __attribute__((vector_size(8)));
+        const bool inside = x + 1 < target->width() && y + 1 < target->height();
+        if (inside) {
             // Two 8-byte loads straight into the vector: a 16-byte load of two 8-byte stores to
             // a buffer would miss store forwarding and stall.
-            typedef float pair __attribute__((vector_size(8)));
             pair top, bottom;
             std::memcpy(&top, target->texel_address(x, y), sizeof top);
             std::memcpy(&bottom, target->texel_address(x, y + 1), sizeof bottom);
@@ -72,7 +72,16 @@ struct TileDepth {
             }
         }
         const unsigned pass = compare_bits(func, d, old) & mask;
-        if (write) {
+        if (write && pass && inside) {
+            // The whole quad back, the old depths where a lane did not pass: tiles are multiples
+            // of 8 pixels and quads start at even pixels, so all four are this tile's, this
+            // thread's.
+            const Lanes<4> merged = select(LaneMask<4>::from_bits(pass), d, old);
+            const pair top = __builtin_shufflevector(merged.v, merged.v, 0, 1);
+            const pair bottom = __builtin_shufflevector(merged.v, merged.v, 2, 3);
+            std::memcpy(target->texel_address(x, y), &top, sizeof top);
+            std::memcpy(target->texel_address(x, y + 1), &bottom, sizeof bottom);
+        } else if (write) {
             for (unsigned m = pass; m; m &= m - 1) {
                 const int lane = __builtin_ctz(m);
                 target->store_depth(x + (lane & 1), y + (lane >> 1), d[lane]);
