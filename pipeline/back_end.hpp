@@ -217,6 +217,88 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
     }
 }
 
+/// The quads waiting for one N-lane call of the pixel stage: quad q's place, coverage,
+/// barycentrics and primitive (lanes 4q .. 4q + 3).
+template <int N>
+struct QuadBatch {
+    static constexpr int quads = N / 4;  ///< quads a call
+    int count = 0;                       ///< quads waiting
+    unsigned mask = 0;                   ///< the covered lanes
+    bool mixed = false;                  ///< of more than one primitive
+    int qx[quads], qy[quads];            ///< quad q's top-left pixel
+    Lanes<4> l1[quads], l2[quads];       ///< quad q's barycentrics (QuadFragment's)
+    const raster::BinnedPrimitive* from[quads];  ///< quad q's primitive
+};
+
+/// The pixel stage's input for a batch of 1 .. N / 4 quads: `stride` lane values, SV_Position's
+/// x, y (pixel centres), z and w, then the attributes, each quad with its own primitive's planes
+/// (perspective-divided, or not for an affine primitive): what shade_tile computes for each
+/// pixel, in the same order, so the same bits. The missing quads repeat the first (finite
+/// values; their lanes are not covered).
+template <int N>
+inline void interpolate_batch(QuadBatch<N>& b, int stride, Lanes<N>* across) noexcept {
+    using F = Lanes<N>;
+    constexpr int quads = N / 4;
+    Lanes<4> xs[quads], ys[quads];
+    for (int q = 0; q < quads; ++q) {
+        if (q >= b.count) {  // repeats the first quad
+            b.qx[q] = b.qx[0];
+            b.qy[q] = b.qy[0];
+            b.l1[q] = b.l1[0];
+            b.l2[q] = b.l2[0];
+            b.from[q] = b.from[0];
+        }
+        const float x0 = float(b.qx[q]) + 0.5f, x1 = float(b.qx[q] + 1) + 0.5f;
+        const float y0 = float(b.qy[q]) + 0.5f, y1 = float(b.qy[q] + 1) + 0.5f;
+        xs[q] = Lanes<4>(Lanes<4>::Vector{x0, x1, x0, x1});
+        ys[q] = Lanes<4>(Lanes<4>::Vector{y0, y0, y1, y1});
+    }
+    const F b1 = join_quads<N>(b.l1), b2 = join_quads<N>(b.l2);
+    across[0] = join_quads<N>(xs);
+    across[1] = join_quads<N>(ys);
+    // Plane k at every lane, eval_plane_quad's sum in its order: a + b l1 + c l2.
+    if (!b.mixed) {
+        const float* const planes = b.from[0]->planes;
+        const auto eval = [&](int plane) {
+            const float* p = planes + 3 * plane;
+            return F(p[0]) + b1 * p[1] + b2 * p[2];
+        };
+        across[2] = eval(0);
+        if (b.from[0]->setup->affine) {
+            // Its w all equal: 1 / w is the constant plane[3] (its steps are 0, the same bits as
+            // evaluated), and no divide (SetupBuffer).
+            across[3] = F(1.0f / planes[3]);
+            for (int k = 4; k < stride; ++k) across[k] = eval(k - 2);
+        } else {
+            const F w = F(1.0f) / eval(1);
+            across[3] = w;
+            for (int k = 4; k < stride; ++k) across[k] = eval(k - 2) * w;
+        }
+        return;
+    }
+    const auto eval = [&](int plane) {  // each quad's primitive's coefficients
+        Lanes<4> a[quads], s1[quads], s2[quads];
+        for (int q = 0; q < quads; ++q) {
+            const float* p = b.from[q]->planes + 3 * plane;
+            a[q] = Lanes<4>(p[0]);
+            s1[q] = Lanes<4>(p[1]);
+            s2[q] = Lanes<4>(p[2]);
+        }
+        return join_quads<N>(a) + b1 * join_quads<N>(s1) + b2 * join_quads<N>(s2);
+    };
+    across[2] = eval(0);
+    // 1 / w evaluated in every lane: an affine primitive's steps are 0, so the same bits.
+    const F w = F(1.0f) / eval(1);
+    across[3] = w;
+    unsigned affine = 0;
+    for (int q = 0; q < quads; ++q) affine |= b.from[q]->setup->affine ? 15u << (4 * q) : 0u;
+    const LaneMask<N> flat = LaneMask<N>::from_bits(affine);
+    for (int k = 4; k < stride; ++k) {
+        const F value = eval(k - 2);
+        across[k] = select(flat, value, value * w);
+    }
+}
+
 }  // namespace detail
 
 /// Shades a tile's binned `primitives` inside `rect` (one tile) with the shader's pixel
@@ -355,9 +437,13 @@ concept HasLanePixelStage =
         { s.pixel(in) } -> LaneColour<N>;
     });
 
-/// shade_tile with the pixel stage on N lanes: the covered quads of a primitive are gathered N / 4
-/// at a time, interpolated for all N lanes at once, shaded in one call, and written (store_lanes
-/// to an opaque target, else merge_pixel lane by lane).
+/// shade_tile with the pixel stage on N lanes: the covered quads of the tile's primitives are
+/// gathered N / 4 at a time, across primitives (a tessellated surface's triangles cover a few
+/// quads each, and a call per triangle would leave most lanes idle), interpolated for all N
+/// lanes at once, each quad with its own primitive's planes, shaded in one call, and written
+/// (store_lanes to an opaque target, else merge_pixel lane by lane). A quad at the place of one
+/// already waiting flushes the batch first, so no pixel is twice in a call and the writes keep
+/// submission order.
 /// The same bits as shade_tile: every lane computes what the one-lane path computes, in the same
 /// order.
 template <class Shader, class PixelIn, int N>
@@ -374,104 +460,100 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
     std::uint64_t pixels_shaded = 0;
 
     if (!primitives.empty()) depth.prefetch(rect);
-    // The quads waiting to be shaded: positions, coverage and barycentrics per lane.
-    int count = 0;
-    int qx[quads], qy[quads];
-    unsigned mask = 0;
-    Lanes<4> l1[quads], l2[quads];
+    detail::QuadBatch<N> batch;  // the quads waiting to be shaded
+    int& count = batch.count;
+    unsigned& mask = batch.mask;
+    int* const qx = batch.qx;
+    int* const qy = batch.qy;
+    const auto flush = [&] {
+        Wide in;
+        F* const across = std::launder(reinterpret_cast<F*>(&in));
+        detail::interpolate_batch<N>(batch, stride, across);
+        unsigned front_faces = 0;
+        std::uint32_t ids[quads];
+        for (int q = 0; q < quads; ++q) {
+            front_faces |= unsigned(batch.from[q]->setup->front_face) << q;
+            ids[q] = batch.from[q]->setup->primitive_id;
+        }
+        const ScopedLiveLanes live(mask);  // sampling skips the lanes not covered
+        const auto result = [&] {
+            if constexpr (requires(const PixelContext<Wide>& c) { shader.pixel(in, c); }) {
+                return shader.pixel(in, PixelContext<Wide>(in, front_faces, ids));
+            } else {
+                return shader.pixel(in);
+            }
+        }();
+        pixels_shaded += unsigned(__builtin_popcount(mask));
+        unsigned keep = mask;
+        const LaneVec<4, F>* colour = nullptr;
+        if constexpr (may_discard) {
+            colour = &result.value;
+            keep &= result.kept.bits();
+            // The late depth test of what is kept, quad by quad (they do not overlap).
+            if (depth) {
+                unsigned passed = 0;
+                for (int q = 0; q < count; ++q) {
+                    Lanes<4> z;
+                    std::memcpy(&z, reinterpret_cast<const float*>(&across[2]) + 4 * q, sizeof z);
+                    passed |= depth.test_quad(qx[q], qy[q], z, (keep >> (4 * q)) & 15u) << (4 * q);
+                }
+                keep = passed;
+            }
+        } else {
+            colour = &result;
+        }
+        const raster::TargetBlend& blend = state.blend.target(0);
+        raster::Surface* target = targets.color[0];  // one colour: SV_Target0
+        if (target && !blend.enable && blend.write_mask == raster::WriteAll) {
+            detail::store_lanes<N>(*target, qx, qy, keep, *colour);
+        } else if (target) {
+            for (unsigned m = keep; m; m &= m - 1) {
+                const int i = __builtin_ctz(m);
+                raster::merge_pixel(*target, qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1), blend,
+                                    lane(*colour, i), state.blend.factor);
+            }
+        }
+        count = 0;
+        mask = 0;
+        batch.mixed = false;
+    };
     for (const raster::BinnedPrimitive& binned : primitives) {
-        const raster::PrimitiveSetup& prim = *binned.setup;
         const float* planes = binned.planes;
-        const auto flush = [&] {
-            // Lanes of the missing quads repeat the first quad's, with no coverage: finite values.
-            Lanes<4> xs[quads], ys[quads];
-            for (int q = 0; q < quads; ++q) {
-                const int from = q < count ? q : 0;
-                if (q >= count) {
-                    l1[q] = l1[0];
-                    l2[q] = l2[0];
-                }
-                const float x0 = float(qx[from]) + 0.5f, x1 = float(qx[from] + 1) + 0.5f;
-                const float y0 = float(qy[from]) + 0.5f, y1 = float(qy[from] + 1) + 0.5f;
-                xs[q] = Lanes<4>(Lanes<4>::Vector{x0, x1, x0, x1});
-                ys[q] = Lanes<4>(Lanes<4>::Vector{y0, y0, y1, y1});
-            }
-            const F b1 = detail::join_quads<N>(l1), b2 = detail::join_quads<N>(l2);
-            const auto eval = [&](int plane) {
-                const float* p = planes + plane * 3;
-                return F(p[0]) + b1 * p[1] + b2 * p[2];
-            };
-            // Interpolated straight into the stage's input: Wide is `stride` lane values in a row.
-            Wide in;
-            F* const across = std::launder(reinterpret_cast<F*>(&in));
-            // Affine: 1 / w is the constant plane[3] (its steps are 0), the same bits as evaluated.
-            const F w = prim.affine ? F(1.0f / planes[3]) : F(1.0f) / eval(1);
-            across[0] = detail::join_quads<N>(xs);
-            across[1] = detail::join_quads<N>(ys);
-            across[2] = eval(0);
-            across[3] = w;
-            if (prim.affine) {  // its w all equal: no divide (SetupBuffer)
-                for (int k = 4; k < stride; ++k) across[k] = eval(k - 2);
-            } else {
-                for (int k = 4; k < stride; ++k) across[k] = eval(k - 2) * w;
-            }
-            const ScopedLiveLanes live(mask);  // sampling skips the lanes not covered
-            const auto result = [&] {
-                if constexpr (requires(const PixelContext<Wide>& c) { shader.pixel(in, c); }) {
-                    return shader.pixel(in, PixelContext<Wide>(in, prim.front_face, prim.primitive_id));
-                } else {
-                    return shader.pixel(in);
-                }
-            }();
-            pixels_shaded += unsigned(__builtin_popcount(mask));
-            unsigned keep = mask;
-            const LaneVec<4, F>* colour = nullptr;
-            if constexpr (may_discard) {
-                colour = &result.value;
-                keep &= result.kept.bits();
-                // The late depth test of what is kept, quad by quad (they do not overlap).
-                if (depth) {
-                    unsigned passed = 0;
-                    for (int q = 0; q < count; ++q) {
-                        Lanes<4> z;
-                        std::memcpy(&z, reinterpret_cast<const float*>(&across[2]) + 4 * q, sizeof z);
-                        passed |= depth.test_quad(qx[q], qy[q], z, (keep >> (4 * q)) & 15u) << (4 * q);
-                    }
-                    keep = passed;
-                }
-            } else {
-                colour = &result;
-            }
-            const raster::TargetBlend& blend = state.blend.target(0);
-            raster::Surface* target = targets.color[0];  // one colour: SV_Target0
-            if (target && !blend.enable && blend.write_mask == raster::WriteAll) {
-                detail::store_lanes<N>(*target, qx, qy, keep, *colour);
-            } else if (target) {
-                for (unsigned m = keep; m; m &= m - 1) {
-                    const int i = __builtin_ctz(m);
-                    raster::merge_pixel(*target, qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1), blend,
-                                        lane(*colour, i), state.blend.factor);
-                }
-            }
-            count = 0;
-            mask = 0;
-        };
-        raster::rasterize(prim, rect, [&](const raster::QuadFragment& q) {
+        raster::rasterize(*binned.setup, rect, [&](const raster::QuadFragment& q) {
             unsigned m = q.mask;
             // Early depth, before any interpolation, where the stage cannot discard (shade_tile's).
             if (depth && !may_discard) {
                 m = depth.test_quad(q.x, q.y, detail::eval_plane_quad(planes, 0, q), m);
             }
             if (m == 0) return;
+            // A full batch goes when the next quad comes, and so does one with an earlier
+            // primitive's quad at this quad's place (its writes first), filled up with
+            // uncovered copies of its first quad: one place that inlines the pixel stage here,
+            // always for a full batch (the compile time and the code are the smaller for it).
+            bool overlap = false;
+            for (int k = 0; k < count; ++k) overlap = overlap || (qx[k] == q.x && qy[k] == q.y);
+            if (overlap) {
+                for (int k = count; k < quads; ++k) {
+                    qx[k] = qx[0];
+                    qy[k] = qy[0];
+                    batch.l1[k] = batch.l1[0];
+                    batch.l2[k] = batch.l2[0];
+                    batch.from[k] = batch.from[0];
+                }
+                count = quads;
+            }
+            if (count == quads) flush();
             qx[count] = q.x;
             qy[count] = q.y;
+            batch.from[count] = &binned;
+            batch.mixed = batch.mixed || binned.setup != batch.from[0]->setup;
             mask |= m << (4 * count);
-            std::memcpy(&l1[count], q.l1.data(), sizeof l1[count]);
-            std::memcpy(&l2[count], q.l2.data(), sizeof l2[count]);
-            if (++count == quads) flush();
+            std::memcpy(&batch.l1[count], q.l1.data(), sizeof batch.l1[count]);
+            std::memcpy(&batch.l2[count], q.l2.data(), sizeof batch.l2[count]);
+            ++count;
         });
-        if (count > 0) flush();
     }
+    if (count > 0) flush();
     return pixels_shaded;
 }
 

@@ -11,6 +11,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -269,17 +270,36 @@ private:
 };
 
 /// The pixel context of N lanes: quads of 4 lanes (lane 4q + 0 .. 3 is quad q's top-left,
-/// top-right, bottom-left, bottom-right), all of one primitive. ddx and ddy are the one-lane
-/// context's, for every lane at once.
+/// top-right, bottom-left, bottom-right), each quad of its own primitive (quads of several
+/// primitives of a draw share a call). ddx and ddy are the one-lane context's, for every lane at
+/// once.
 template <template <class> class T, int N>
 class PixelContext<T<Lanes<N>>> {
 public:
-    /// The context of the batch `in`, whose lanes are quads of one primitive.
+    /// The context of the batch `in`: quad q is of the primitive with SV_IsFrontFace bit q of
+    /// `front_faces` and SV_PrimitiveID primitive_ids[q].
+    PixelContext(const T<Lanes<N>>& in, unsigned front_faces, const std::uint32_t (&primitive_ids)[N / 4])
+        : in_(in) {
+        std::uint32_t faces = 0;
+        for (int q = 0; q < N / 4; ++q) {
+            if (front_faces & (1u << q)) faces |= 15u << (4 * q);
+            for (int i = 0; i < 4; ++i) ids_[4 * q + i] = std::int32_t(primitive_ids[q]);
+        }
+        front_face_ = LaneMask<N>::from_bits(faces);
+    }
+    /// The context of the batch `in` whose quads are all of one primitive.
     PixelContext(const T<Lanes<N>>& in, bool front_face, std::uint32_t primitive_id)
-        : in_(in), front_face_(front_face), primitive_id_(primitive_id) {}
+        : in_(in), front_face_(LaneMask<N>::from_bits(front_face ? ~0u : 0u)) {
+        for (std::int32_t& id : ids_) id = std::int32_t(primitive_id);
+    }
 
-    bool is_front_face() const { return front_face_; }       ///< SV_IsFrontFace
-    std::uint32_t primitive_id() const { return primitive_id_; }  ///< SV_PrimitiveID
+    LaneMask<N> is_front_face() const { return front_face_; }  ///< SV_IsFrontFace, lane by lane
+    /// SV_PrimitiveID lane by lane (as int32: below 2^31 in any draw this renderer takes).
+    typename LaneMask<N>::Vector primitive_id() const {
+        typename LaneMask<N>::Vector v;
+        std::memcpy(&v, ids_, sizeof v);
+        return v;
+    }
 
     /// ddx_fine of an input member in every lane: its quad row's right lane minus its left lane.
     template <class M>
@@ -307,8 +327,8 @@ private:
     }
 
     const T<Lanes<N>>& in_;
-    bool front_face_;
-    std::uint32_t primitive_id_;
+    LaneMask<N> front_face_;
+    std::int32_t ids_[N];
 };
 
 

@@ -21,6 +21,7 @@
 #include "scene/frame.hpp"
 #include "scene/meshes.hpp"
 #include "scene/surface_image.hpp"
+#include "raster_harness.hpp"
 #include "shader_harness.hpp"
 #include "shaders_cpp/depth_blur_shader.hpp"
 #include "shaders_cpp/depth_shader.hpp"
@@ -633,6 +634,104 @@ TEMPLATE_TEST_CASE_SIG("log2, exp2 and pow on lanes: one implementation, accurat
     CHECK(hl::pow(1.0f, 37.5f) == 1.0f);
     CHECK(std::isnan(hl::pow(-2.0f, 2.0f)));  // GPU pow: exp2(2 log2(-2))
     CHECK(std::isnan(hl::pow(0.0f, 0.0f)));   // 0 x -inf
+}
+
+namespace {
+
+/// A pixel-stage input over lanes for the mixed-batch test: SV_Position and a colour.
+template <class F>
+struct MixedIn {
+    pipeline::Vec4<F> position;
+    pipeline::Vec4<F> colour;
+};
+
+/// A pixel stage whose colour shows the lane's SV_IsFrontFace, SV_PrimitiveID and a derivative,
+/// and which discards (late depth) where `Discards`: the lanes of one call come from several
+/// primitives, and each must see its own.
+template <bool Discards>
+struct MixedShader {
+    MixedIn<float> vertex(const MixedIn<float>& v) const { return v; }
+
+    template <class F>
+    static F id_fraction(const pipeline::PixelContext<MixedIn<F>>& c) {
+        if constexpr (std::is_same_v<F, float>) {
+            return float(c.primitive_id() % 7u) / 7.0f;
+        } else {
+            return F(__builtin_convertvector(c.primitive_id() % 7, typename F::Vector)) / 7.0f;
+        }
+    }
+
+    template <class F>
+    auto pixel(const MixedIn<F>& in, const pipeline::PixelContext<MixedIn<F>>& c) const {
+        const F front = pipeline::select(c.is_front_face(), F(1.0f), F(0.0f));
+        const pipeline::Vec4<F> colour(in.colour.x * 0.5f + front * 0.25f, id_fraction<F>(c),
+                                       in.colour.z + c.ddx(&MixedIn<F>::colour).z * 8.0f, in.colour.w);
+        if constexpr (Discards) {
+            return pipeline::clip(in.colour.x - 0.25f, colour);
+        } else {
+            return colour;
+        }
+    }
+};
+
+/// `count` small triangles of both windings scattered over the viewport and past its edges,
+/// overlapping, each with its own colours and depths.
+std::vector<MixedIn<float>> small_triangles(int count) {
+    Floats f;
+    std::vector<MixedIn<float>> v;
+    for (int t = 0; t < count; ++t) {
+        const float cx = f.next(-0.1f, 1.1f), cy = f.next(-0.1f, 1.1f), size = f.next(0.02f, 0.2f);
+        for (int k = 0; k < 3; ++k) {
+            const float x = (cx + f.next(-size, size)) * 2.0f - 1.0f, y = (cy + f.next(-size, size)) * 2.0f - 1.0f;
+            const float wc = f.next(0.5f, 2.0f);  // perspective: attributes divided by w
+            v.push_back({{x * wc, y * wc, f.next(0.0f, 1.0f) * wc, wc},
+                         {f.next(0.0f, 1.0f), f.next(0.0f, 1.0f), f.next(0.0f, 1.0f), f.next(0.2f, 0.9f)}});
+        }
+    }
+    return v;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("Quads of many small primitives share lane calls: the bytes of one lane at every width",
+                       "[lanes][draw]", ((bool Discards), Discards), false, true) {
+    // 400 triangles, both windings, overlapping, blended in submission order, with and without
+    // the depth test (early, or late after a discard).
+    constexpr int w = 96, h = 80;
+    const std::vector<MixedIn<float>> tris = small_triangles(400);
+    int clockwise = 0;  // both windings are drawn (cull none): SV_IsFrontFace differs
+    for (std::size_t i = 0; i < tris.size(); i += 3) {
+        const glm::vec4 a = tris[i].position / tris[i].position.w, b = tris[i + 1].position / tris[i + 1].position.w,
+                        c = tris[i + 2].position / tris[i + 2].position.w;
+        clockwise += (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x) < 0.0f;
+    }
+    CHECK(clockwise > 100);
+    CHECK(clockwise < 300);
+    for (const bool depth : {false, true}) {
+        const auto render = [&](int threads, int lanes) {
+            test::DrawTargets t(w, h, raster::Format::R32G32B32A32_FLOAT);
+            t.state.rasterizer.cull = raster::CullMode::None;
+            t.state.depth.enable = depth;
+            t.state.blend = raster::BlendState::alpha();
+            pipeline::Renderer renderer({threads, 16, lanes});
+            renderer.draw(MixedShader<Discards>{}, std::span<const MixedIn<float>>(tris), t.state, t.targets);
+            return std::vector<std::byte>(t.colour.bytes().begin(), t.colour.bytes().end());
+        };
+        const std::vector<std::byte> expected = render(1, 1);
+        int covered = 0;  // most of the target is drawn, by several layers
+        for (std::size_t i = 0; i < expected.size(); i += 16) {
+            float alpha;
+            std::memcpy(&alpha, &expected[i + 12], sizeof alpha);
+            covered += alpha > 0.0f;
+        }
+        CHECK(covered > w * h / 2);
+        for (const int lanes : {4, 8, 16, 0}) {
+            for (const int threads : {1, 2}) {
+                INFO((depth ? "depth, " : "no depth, ") << lanes << " lanes, " << threads << " threads");
+                CHECK(render(threads, lanes) == expected);
+            }
+        }
+    }
 }
 
 TEST_CASE("Renderer lanes: 0 is the CPU's native width, anything but 0, 1, 4, 8, 16 is refused", "[lanes]") {
