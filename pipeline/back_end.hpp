@@ -44,10 +44,7 @@ struct TileDepth {
 
     explicit operator bool() const { return target != nullptr; }  ///< whether depth is tested
 
-    /// Requests the tile's depth rows for writing before its first primitive, every row at once:
-    /// the rows of a tile are a pitch apart, which the hardware prefetcher does not follow, and
-    /// touched first by the depth test each would wait on memory (the shadow pass: about 15%
-    /// faster).
+    /// Requests the tile's depth rows for writing before its first primitive (prefetch_tile).
     void prefetch(const raster::Rect& rect) const;
 
     /// The depth test of the covered lanes `mask` of the quad at (x, y), even (lane i at
@@ -122,30 +119,22 @@ private:
     }
 };
 
-inline void TileDepth::prefetch(const raster::Rect& rect) const {
-    if (!target) return;
-    const raster::Rect r = raster::intersect(rect, {0, 0, target->width(), target->height()});
+/// Requests the rows of `target` inside `rect` for writing, every row at once, before a tile's
+/// first primitive: the rows of a tile are a pitch apart, which the hardware prefetcher does
+/// not follow, and touched first by the depth test or a colour write each would wait on memory
+/// (depth: the shadow pass about 15% faster).
+inline void prefetch_tile(const raster::Surface& target, const raster::Rect& rect) {
+    const raster::Rect r = raster::intersect(rect, {0, 0, target.width(), target.height()});
     if (r.empty()) return;
-    const std::size_t row_bytes = std::size_t(r.right - r.left) * raster::bytes_per_texel(target->format());
+    const std::size_t row_bytes = std::size_t(r.right - r.left) * raster::bytes_per_texel(target.format());
     for (int y = r.top; y < r.bottom; ++y) {
-        const std::byte* row = target->texel_address(r.left, y);
+        const std::byte* row = target.texel_address(r.left, y);
         for (std::size_t b = 0; b < row_bytes; b += 64) __builtin_prefetch(row + b, 1);
     }
 }
 
-/// N lanes from the quads' four-lane parts, joined in registers: an N-wide load of memory
-/// written four lanes at a time would miss store-to-load forwarding, a stall per load.
-template <int N>
-Lanes<N> join_quads(const Lanes<4>* parts) {
-    const auto pair = [](Lanes<4> a, Lanes<4> b) { return __builtin_shufflevector(a.v, b.v, 0, 1, 2, 3, 4, 5, 6, 7); };
-    if constexpr (N == 4) {
-        return parts[0];
-    } else if constexpr (N == 8) {
-        return Lanes<8>(pair(parts[0], parts[1]));
-    } else {
-        return Lanes<16>(__builtin_shufflevector(pair(parts[0], parts[1]), pair(parts[2], parts[3]), 0, 1, 2, 3, 4, 5,
-                                                 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
-    }
+inline void TileDepth::prefetch(const raster::Rect& rect) const {
+    if (target) prefetch_tile(*target, rect);
 }
 
 /// The four lanes of plane `plane` (a + b l1 + c l2) of `planes` at a quad's barycentrics.
@@ -164,7 +153,6 @@ template <int N>
 inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, unsigned keep,
                         const LaneVec<4, Lanes<N>>& colour) {
     using F = Lanes<N>;
-    const auto texel = [&](int i) { return target.texel_address(qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1)); };
     // Writes quad q's kept texels of `bytes` each from `from` (four in lane order: 4q and 4q + 1
     // side by side in one row, 4q + 2 and 4q + 3 in the next), a row's two at once where both are.
     const auto store_quad = [&](int q, const std::byte* from, std::size_t bytes) {
@@ -203,12 +191,12 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
         for (int q = 0; q < N / 4; ++q) store_quad(q, reinterpret_cast<const std::byte*>(words + 4 * q), 4);
         return;
     }
-    case raster::Format::R32_FLOAT:
-        for (unsigned m = keep; m; m &= m - 1) {
-            const int i = __builtin_ctz(m);
-            std::memcpy(texel(i), reinterpret_cast<const float*>(&colour.x.v) + i, 4);
-        }
+    case raster::Format::R32_FLOAT: {  // x, a row's two texels at once (store_quad)
+        float words[N];
+        std::memcpy(words, &colour.x.v, sizeof words);
+        for (int q = 0; q < N / 4; ++q) store_quad(q, reinterpret_cast<const std::byte*>(words + 4 * q), 4);
         return;
+    }
     default:
         for (unsigned m = keep; m; m &= m - 1) {
             const int i = __builtin_ctz(m);
@@ -228,6 +216,17 @@ struct QuadBatch {
     int qx[quads], qy[quads];            ///< quad q's top-left pixel
     Lanes<4> l1[quads], l2[quads];       ///< quad q's barycentrics (QuadFragment's)
     const raster::BinnedPrimitive* from[quads];  ///< quad q's primitive
+
+    /// Fills the free slots with copies of quad 0: finite values, whose lanes are not covered.
+    void fill_up() noexcept {
+        for (int q = count; q < quads; ++q) {
+            qx[q] = qx[0];
+            qy[q] = qy[0];
+            l1[q] = l1[0];
+            l2[q] = l2[0];
+            from[q] = from[0];
+        }
+    }
 };
 
 /// The pixel stage's input for a batch of 1 .. N / 4 quads: `stride` lane values, SV_Position's
@@ -239,15 +238,9 @@ template <int N>
 inline void interpolate_batch(QuadBatch<N>& b, int stride, Lanes<N>* across) noexcept {
     using F = Lanes<N>;
     constexpr int quads = N / 4;
+    b.fill_up();
     Lanes<4> xs[quads], ys[quads];
     for (int q = 0; q < quads; ++q) {
-        if (q >= b.count) {  // repeats the first quad
-            b.qx[q] = b.qx[0];
-            b.qy[q] = b.qy[0];
-            b.l1[q] = b.l1[0];
-            b.l2[q] = b.l2[0];
-            b.from[q] = b.from[0];
-        }
         const float x0 = float(b.qx[q]) + 0.5f, x1 = float(b.qx[q] + 1) + 0.5f;
         const float y0 = float(b.qy[q]) + 0.5f, y1 = float(b.qy[q] + 1) + 0.5f;
         xs[q] = Lanes<4>(Lanes<4>::Vector{x0, x1, x0, x1});
@@ -459,7 +452,10 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
     const detail::TileDepth depth(state, targets);
     std::uint64_t pixels_shaded = 0;
 
-    if (!primitives.empty()) depth.prefetch(rect);
+    if (!primitives.empty()) {
+        depth.prefetch(rect);
+        if (targets.color[0]) detail::prefetch_tile(*targets.color[0], rect);
+    }
     detail::QuadBatch<N> batch;  // the quads waiting to be shaded
     int& count = batch.count;
     unsigned& mask = batch.mask;
@@ -533,13 +529,7 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
             bool overlap = false;
             for (int k = 0; k < count; ++k) overlap = overlap || (qx[k] == q.x && qy[k] == q.y);
             if (overlap) {
-                for (int k = count; k < quads; ++k) {
-                    qx[k] = qx[0];
-                    qy[k] = qy[0];
-                    batch.l1[k] = batch.l1[0];
-                    batch.l2[k] = batch.l2[0];
-                    batch.from[k] = batch.from[0];
-                }
+                batch.fill_up();
                 count = quads;
             }
             if (count == quads) flush();

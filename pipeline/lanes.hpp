@@ -466,6 +466,21 @@ inline void transpose4(const Lanes<4>::Vector (&t)[4], Lanes<4>::Vector (&c)[4])
     c[3] = __builtin_shufflevector(zw01, zw23, 2, 3, 6, 7);
 }
 
+/// N lanes from the quads' four-lane parts, joined in registers: an N-wide load of memory
+/// written four lanes at a time would miss store-to-load forwarding, a stall per load.
+template <int N>
+Lanes<N> join_quads(const Lanes<4>* parts) {
+    const auto pair = [](Lanes<4> a, Lanes<4> b) { return __builtin_shufflevector(a.v, b.v, 0, 1, 2, 3, 4, 5, 6, 7); };
+    if constexpr (N == 4) {
+        return parts[0];
+    } else if constexpr (N == 8) {
+        return Lanes<8>(pair(parts[0], parts[1]));
+    } else {
+        return Lanes<16>(__builtin_shufflevector(pair(parts[0], parts[1]), pair(parts[2], parts[3]), 0, 1, 2, 3, 4, 5,
+                                                 6, 7, 8, 9, 10, 11, 12, 13, 14, 15));
+    }
+}
+
 }  // namespace detail
 
 // ---------------------------------------------------------------------------------------------

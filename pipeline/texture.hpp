@@ -436,15 +436,32 @@ inline typename LaneMask<N>::Vector point_texels(Lanes<N> u, int n) noexcept {
     }
 }
 
+/// The 32-bit words at `base` + 4 at[i], one per lane, as floats' bits (a gather): built four
+/// lanes at a time in registers and joined (join_quads), since an N-wide load of words stored
+/// one by one would miss store-to-load forwarding.
+template <int N>
+inline Lanes<N> gather_word_bits(const std::byte* base, const std::int32_t (&at)[N]) noexcept {
+    const auto word = [&](int i) {
+        float w;
+        std::memcpy(&w, base + std::size_t(at[i]) * 4, 4);
+        return w;
+    };
+    Lanes<4> part[N / 4];
+    for (int g = 0; g < N / 4; ++g) {
+        part[g] = Lanes<4>(Lanes<4>::Vector{word(4 * g), word(4 * g + 1), word(4 * g + 2), word(4 * g + 3)});
+    }
+    return join_quads<N>(part);
+}
+
 /// The 32-bit words at `base` + 4 index, one per lane (a gather).
 template <int N>
 inline typename LaneMask<N>::Vector gather_words(const std::byte* base, typename LaneMask<N>::Vector index) noexcept {
-    std::int32_t at[N], word[N];  // read as arrays (see LaneMask::lanes)
+    std::int32_t at[N];  // read as an array (see LaneMask::lanes)
     std::memcpy(at, &index, sizeof at);
-    for (int i = 0; i < N; ++i) std::memcpy(&word[i], base + std::size_t(at[i]) * 4, 4);
-    typename LaneMask<N>::Vector w;
-    std::memcpy(&w, word, sizeof w);
-    return w;
+    const Lanes<N> bits = gather_word_bits<N>(base, at);
+    typename LaneMask<N>::Vector words;
+    std::memcpy(&words, &bits.v, sizeof words);
+    return words;
 }
 
 /// The texels of level `s` at texel indices y * width + x, one per lane (a gather), converted
@@ -475,7 +492,7 @@ inline LaneVec<4, Lanes<N>> gather_texels(const raster::Surface& s, typename Lan
     }
     case raster::Format::R32_FLOAT:
     case raster::Format::D32_FLOAT:
-        for (int i = 0; i < N; ++i) std::memcpy(reinterpret_cast<float*>(&out.x.v) + i, base + std::size_t(at[i]) * 4, 4);
+        out.x = gather_word_bits<N>(base, at);
         break;
     case raster::Format::R8_UNORM: {
         Ints w;

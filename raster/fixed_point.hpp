@@ -48,7 +48,12 @@ inline std::int64_t snap_to_fixed(float pixels) {
     if (std::isnan(f)) return 0;
     if (f >= double(fixed_max)) return fixed_max;
     if (f <= double(fixed_min)) return fixed_min;
-    return std::int64_t(std::nearbyint(f));
+    // To nearest even in the current (default) rounding mode, as nearbyint, without its libm
+    // call in the baseline instruction set: |f| < 2^51, so adding 1.5 * 2^52 leaves no fraction
+    // bits and the addition itself rounds.
+    constexpr double round_shift = 6755399441055744.0;  // 1.5 * 2^52
+    static_assert(double(fixed_max) < 2251799813685248.0, "the fixed range must be below 2^51");
+    return std::int64_t((f + round_shift) - round_shift);
 }
 
 /// The fixed-point position of pixel index i's centre.

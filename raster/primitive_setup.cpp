@@ -26,15 +26,29 @@ Rect clip_bounds(Rect bounds, const Rect& clip) { return intersect(bounds, clip)
 
 }  // namespace
 
+SnappedTriangle snap_triangle(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2) {
+    SnappedTriangle t;
+    const ScreenVertex* v[3] = {&v0, &v1, &v2};
+    for (int i = 0; i < 3; ++i) {
+        t.x[std::size_t(i)] = snap_to_fixed(v[i]->x);
+        t.y[std::size_t(i)] = snap_to_fixed(v[i]->y);
+    }
+    t.area2 = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
+    return t;
+}
+
 std::int64_t snapped_area2(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2) {
-    const FixedPoint p0 = snap(v0), p1 = snap(v1), p2 = snap(v2);
-    return (p1.x - p0.x) * (p2.y - p0.y) - (p1.y - p0.y) * (p2.x - p0.x);
+    return snap_triangle(v0, v1, v2).area2;
 }
 
 std::optional<PrimitiveSetup> setup_triangle(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2,
                                              const Rect& clip, bool front_face) {
-    const std::array<FixedPoint, 3> p{snap(v0), snap(v1), snap(v2)};
-    std::int64_t area2 = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
+    return setup_triangle(snap_triangle(v0, v1, v2), clip, front_face);
+}
+
+std::optional<PrimitiveSetup> setup_triangle(const SnappedTriangle& t, const Rect& clip, bool front_face) {
+    const std::array<FixedPoint, 3> p{FixedPoint{t.x[0], t.y[0]}, FixedPoint{t.x[1], t.y[1]}, FixedPoint{t.x[2], t.y[2]}};
+    const std::int64_t area2 = t.area2;
     if (area2 == 0) return std::nullopt;
 
     PrimitiveSetup s;

@@ -46,6 +46,17 @@ struct PrimitiveSetup {
     std::uint32_t primitive_id = 0;     ///< SV_PrimitiveID
 };
 
+/// A triangle's vertices snapped to 16.8 fixed point, with twice its signed area in those units
+/// (positive when clockwise on screen): what facing culling and setup both read, snapped once.
+struct SnappedTriangle {
+    std::array<std::int64_t, 3> x{};  ///< vertex i's x
+    std::array<std::int64_t, 3> y{};  ///< vertex i's y
+    std::int64_t area2 = 0;                 ///< (p1 - p0) x (p2 - p0)
+};
+
+/// Snaps a triangle's vertices (snap_to_fixed) and computes its area.
+SnappedTriangle snap_triangle(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2);
+
 /// Twice the signed area of a snapped triangle in 16.8 units: positive when clockwise on screen.
 std::int64_t snapped_area2(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2);
 
@@ -53,6 +64,8 @@ std::int64_t snapped_area2(const ScreenVertex& v0, const ScreenVertex& v1, const
 /// The caller has culled by facing already; front_face is recorded for SV_IsFrontFace.
 std::optional<PrimitiveSetup> setup_triangle(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2,
                                              const Rect& clip, bool front_face);
+/// setup_triangle of a triangle snapped already.
+std::optional<PrimitiveSetup> setup_triangle(const SnappedTriangle& t, const Rect& clip, bool front_face);
 
 /// Sets up an aliased line (D3D11's diamond-exit rule); nullopt when it covers nothing of clip.
 std::optional<PrimitiveSetup> setup_line(const ScreenVertex& v0, const ScreenVertex& v1, const Rect& clip);

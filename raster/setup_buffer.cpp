@@ -47,7 +47,8 @@ void SetupBuffer::push(PrimitiveSetup s, const ScreenVertex* v, const float* con
 
 void SetupBuffer::add_triangle(const ScreenVertex (&v)[3], const float* const (&attributes)[3],
                                    std::uint32_t primitive_id, unsigned edge_mask) {
-    const std::int64_t area2 = snapped_area2(v[0], v[1], v[2]);
+    const SnappedTriangle snapped = snap_triangle(v[0], v[1], v[2]);
+    const std::int64_t area2 = snapped.area2;
     if (area2 == 0) {
         ++stats_.culled;
         return;
@@ -68,7 +69,7 @@ void SetupBuffer::add_triangle(const ScreenVertex (&v)[3], const float* const (&
         }
         return;
     }
-    if (auto s = setup_triangle(v[0], v[1], v[2], clip_, front)) {
+    if (auto s = setup_triangle(snapped, clip_, front)) {
         ++stats_.triangles;
         push(*s, v, attributes, 3, primitive_id);
     }

@@ -480,10 +480,9 @@ void FrameRenderer::back_buffer_pass(const Shaders& shaders, const States& state
                                      FrameStats* stats) {
     shaders::TextureShader shader = shaders.present;
     shader.texture = depth_of_field ? blur_v_ : scene_texture_;
-    run_pass(stats, capture_, "back buffer", [&] {
-        renderer_.clear(back_buffer_, clear_colour);
-        return draw_full_screen(shader, states, back_buffer_);
-    });
+    // No clear: the full-screen triangle writes every pixel, opaque, so a clear would be
+    // overwritten whole (a full pass over the target for nothing).
+    run_pass(stats, capture_, "back buffer", [&] { return draw_full_screen(shader, states, back_buffer_); });
 }
 
 }  // namespace tessera::scene

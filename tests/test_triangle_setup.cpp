@@ -2,9 +2,12 @@
 // edge functions, top-left thresholds and a pixel bound; what snaps to nothing is dropped.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
+#include "raster/fixed_point.hpp"
 #include "raster/primitive_setup.hpp"
 #include "raster_harness.hpp"
 
@@ -33,6 +36,49 @@ TEST_CASE("triangle setup: twice the snapped area, positive when clockwise on sc
     // Snapping to 1/256 pixel: a move of less than half a step changes nothing.
     CHECK(raster::snapped_area2(at(0.001f, 0), at(10, 0.001f), at(0, 10)) == 10 * 256 * 10 * 256);
     CHECK(raster::snapped_area2(at(0, 0), at(5, 5), at(10, 10)) == 0);
+}
+
+TEST_CASE("triangle setup: snapping rounds to nearest even, as nearbyint does, at every step", "[setup]") {
+    // Ties (k + 1/2 subpixels) go to the even neighbour: 0.5 / 256 px to 0, 1.5 / 256 px to 2.
+    CHECK(raster::snap_to_fixed(0.5f / 256.0f) == 0);
+    CHECK(raster::snap_to_fixed(1.5f / 256.0f) == 2);
+    CHECK(raster::snap_to_fixed(-0.5f / 256.0f) == 0);
+    CHECK(raster::snap_to_fixed(-2.5f / 256.0f) == -2);
+    // Every quarter subpixel over a range of either sign, and large coordinates where a float's
+    // step is a whole subpixel or more.
+    int mismatches = 0;
+    for (int q = -40000; q <= 40000; ++q) {
+        const float px = float(q) / 1024.0f;
+        if (raster::snap_to_fixed(px) != std::int64_t(std::nearbyint(double(px) * 256.0))) ++mismatches;
+    }
+    int compared = 0;
+    for (float px = 1000.0f; px < float(raster::fixed_max_pixels); px *= 1.37f) {
+        for (const float v : {px, -px, std::nextafter(px, 0.0f), -std::nextafter(px, 0.0f)}) {
+            ++compared;
+            if (raster::snap_to_fixed(v) != std::int64_t(std::nearbyint(double(v) * 256.0))) ++mismatches;
+        }
+    }
+    CHECK(compared > 40);
+    CHECK(mismatches == 0);
+}
+
+TEST_CASE("triangle setup: a triangle snapped first sets up as from its screen vertices", "[setup]") {
+    const raster::ScreenVertex v[3] = {at(1.3f, 2.7f), at(40.1f, 5.05f), at(9.9f, 50.5f)};
+    const raster::SnappedTriangle t = raster::snap_triangle(v[0], v[1], v[2]);
+    CHECK(t.area2 == raster::snapped_area2(v[0], v[1], v[2]));
+    CHECK(t.x[1] == raster::snap_to_fixed(40.1f));
+    CHECK(t.y[2] == raster::snap_to_fixed(50.5f));
+    const auto a = raster::setup_triangle(t, clip, true);
+    const auto b = raster::setup_triangle(v[0], v[1], v[2], clip, true);
+    REQUIRE(a.has_value());
+    REQUIRE(b.has_value());
+    CHECK(a->a == b->a);
+    CHECK(a->b == b->b);
+    CHECK(a->c == b->c);
+    CHECK(a->threshold == b->threshold);
+    CHECK(a->inv_area2 == b->inv_area2);
+    CHECK(a->bounds.left == b->bounds.left);
+    CHECK(a->bounds.bottom == b->bounds.bottom);
 }
 
 TEST_CASE("triangle setup: edge functions are positive inside for either winding, zero on the edges", "[setup]") {
