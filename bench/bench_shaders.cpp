@@ -325,10 +325,15 @@ void shadow_pixels(benchmark::State& st, Frame& f) {
     measure(st, [&] { return f.draw(shader); });
 }
 
-/// Registers BM_PixelStage/<name>/lanes:1 and /lanes:N (the native width) at 1 thread.
+/// Registers BM_PixelStage/<name>/lanes:1, /lanes:N (the native width) and, where N is 16, also
+/// /lanes:8, at 1 thread: whether a shader's lane code is as fast per lane at 16 as at 8 (a
+/// shader slower at 16 has met a code-generation problem of the wide kernel, as the combined
+/// masks of pipeline/lanes.hpp's detail::unfoldable were).
 void register_pixel_stage(const std::string& name, void (*setup)(benchmark::State&, Frame&)) {
     __builtin_cpu_init();  // before static constructors have run it: the native width is asked here
-    for (const int lanes : {1, int(pipeline::native_lane_width())}) {
+    const int native = int(pipeline::native_lane_width());
+    for (const int lanes : {1, 8, native}) {
+        if (lanes == 8 && native != 16) continue;  // 8 is native, or not native
         benchmark::RegisterBenchmark(("BM_PixelStage/" + name + "/lanes:" + std::to_string(lanes)).c_str(),
                                      [setup, lanes](benchmark::State& st) {
                                          Frame f(1, lanes);

@@ -159,8 +159,26 @@ template <int N> inline LaneMask<N> operator<(Lanes<N> a, float b) { return a < 
 template <int N> inline LaneMask<N> operator>(Lanes<N> a, float b) { return a > Lanes<N>(b); }
 template <int N> inline LaneMask<N> operator<=(Lanes<N> a, float b) { return a <= Lanes<N>(b); }
 template <int N> inline LaneMask<N> operator>=(Lanes<N> a, float b) { return a >= Lanes<N>(b); }
-template <int N> inline LaneMask<N> operator&(LaneMask<N> a, LaneMask<N> b) { return {a.v & b.v}; }
-template <int N> inline LaneMask<N> operator|(LaneMask<N> a, LaneMask<N> b) { return {a.v | b.v}; }
+namespace detail {
+/// v unchanged, in a form GCC cannot fold into the comparison that made it. For 16 lanes: GCC 12
+/// folds two comparisons joined by & or | (x > 0 & x < 1, a > b | b != b) into one combined
+/// comparison, which it cannot make in AVX-512's mask registers when the comparisons come from
+/// functions compiled for the baseline (these operators), and it then computes all 16 lanes in
+/// scalar code: about 340 instructions for one such select instead of about 10. An XOR with a
+/// zero the compiler cannot see costs two instructions and keeps the vectors.
+template <int N>
+inline typename LaneMask<N>::Vector unfoldable(typename LaneMask<N>::Vector v) {
+    if constexpr (N == 16) {
+        std::int32_t zero = 0;
+        asm("" : "+r"(zero));
+        return v ^ zero;
+    } else {
+        return v;
+    }
+}
+}  // namespace detail
+template <int N> inline LaneMask<N> operator&(LaneMask<N> a, LaneMask<N> b) { return {detail::unfoldable<N>(a.v) & b.v}; }
+template <int N> inline LaneMask<N> operator|(LaneMask<N> a, LaneMask<N> b) { return {detail::unfoldable<N>(a.v) | b.v}; }
 template <int N> inline LaneMask<N> operator!(LaneMask<N> a) { return {~a.v}; }
 ///@}
 

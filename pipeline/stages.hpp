@@ -281,25 +281,22 @@ public:
     PixelContext(const T<Lanes<N>>& in, unsigned front_faces, const std::uint32_t (&primitive_ids)[N / 4])
         : in_(in) {
         std::uint32_t faces = 0;
+        std::int32_t ids[N];
         for (int q = 0; q < N / 4; ++q) {
             if (front_faces & (1u << q)) faces |= 15u << (4 * q);
-            for (int i = 0; i < 4; ++i) ids_[4 * q + i] = std::int32_t(primitive_ids[q]);
+            for (int i = 0; i < 4; ++i) ids[4 * q + i] = std::int32_t(primitive_ids[q]);
         }
         front_face_ = LaneMask<N>::from_bits(faces);
+        std::memcpy(&ids_, ids, sizeof ids_);
     }
     /// The context of the batch `in` whose quads are all of one primitive.
     PixelContext(const T<Lanes<N>>& in, bool front_face, std::uint32_t primitive_id)
-        : in_(in), front_face_(LaneMask<N>::from_bits(front_face ? ~0u : 0u)) {
-        for (std::int32_t& id : ids_) id = std::int32_t(primitive_id);
-    }
+        : in_(in), front_face_(LaneMask<N>::from_bits(front_face ? ~0u : 0u)),
+          ids_(typename LaneMask<N>::Vector{} + std::int32_t(primitive_id)) {}
 
     LaneMask<N> is_front_face() const { return front_face_; }  ///< SV_IsFrontFace, lane by lane
     /// SV_PrimitiveID lane by lane (as int32: below 2^31 in any draw this renderer takes).
-    typename LaneMask<N>::Vector primitive_id() const {
-        typename LaneMask<N>::Vector v;
-        std::memcpy(&v, ids_, sizeof v);
-        return v;
-    }
+    typename LaneMask<N>::Vector primitive_id() const { return ids_; }
 
     /// ddx_fine of an input member in every lane: its quad row's right lane minus its left lane.
     template <class M>
@@ -328,7 +325,7 @@ private:
 
     const T<Lanes<N>>& in_;
     LaneMask<N> front_face_;
-    std::int32_t ids_[N];
+    typename LaneMask<N>::Vector ids_;
 };
 
 

@@ -9,10 +9,6 @@ namespace tessera::raster {
 
 namespace {
 
-struct FixedPoint {
-    std::int64_t x, y;
-};
-
 FixedPoint snap(const ScreenVertex& v) { return {snap_to_fixed(v.x), snap_to_fixed(v.y)}; }
 
 /// Pixels whose centres lie in [lo, hi] (fixed point), as a half-open index range.
@@ -27,13 +23,9 @@ Rect clip_bounds(Rect bounds, const Rect& clip) { return intersect(bounds, clip)
 }  // namespace
 
 SnappedTriangle snap_triangle(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2) {
-    SnappedTriangle t;
-    const ScreenVertex* v[3] = {&v0, &v1, &v2};
-    for (int i = 0; i < 3; ++i) {
-        t.x[std::size_t(i)] = snap_to_fixed(v[i]->x);
-        t.y[std::size_t(i)] = snap_to_fixed(v[i]->y);
-    }
-    t.area2 = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
+    SnappedTriangle t{{snap(v0), snap(v1), snap(v2)}, 0};
+    const std::array<FixedPoint, 3>& p = t.p;
+    t.area2 = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
     return t;
 }
 
@@ -47,7 +39,7 @@ std::optional<PrimitiveSetup> setup_triangle(const ScreenVertex& v0, const Scree
 }
 
 std::optional<PrimitiveSetup> setup_triangle(const SnappedTriangle& t, const Rect& clip, bool front_face) {
-    const std::array<FixedPoint, 3> p{FixedPoint{t.x[0], t.y[0]}, FixedPoint{t.x[1], t.y[1]}, FixedPoint{t.x[2], t.y[2]}};
+    const std::array<FixedPoint, 3>& p = t.p;
     const std::int64_t area2 = t.area2;
     if (area2 == 0) return std::nullopt;
 

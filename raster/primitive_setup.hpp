@@ -46,12 +46,17 @@ struct PrimitiveSetup {
     std::uint32_t primitive_id = 0;     ///< SV_PrimitiveID
 };
 
+/// A vertex snapped to 16.8 fixed point (snap_to_fixed).
+struct FixedPoint {
+    std::int64_t x = 0;  ///< right, in 1/256 pixel
+    std::int64_t y = 0;  ///< down, in 1/256 pixel
+};
+
 /// A triangle's vertices snapped to 16.8 fixed point, with twice its signed area in those units
 /// (positive when clockwise on screen): what facing culling and setup both read, snapped once.
 struct SnappedTriangle {
-    std::array<std::int64_t, 3> x{};  ///< vertex i's x
-    std::array<std::int64_t, 3> y{};  ///< vertex i's y
-    std::int64_t area2 = 0;                 ///< (p1 - p0) x (p2 - p0)
+    std::array<FixedPoint, 3> p{};  ///< the vertices, in order
+    std::int64_t area2 = 0;         ///< (p1 - p0) x (p2 - p0)
 };
 
 /// Snaps a triangle's vertices (snap_to_fixed) and computes its area.

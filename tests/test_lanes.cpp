@@ -82,6 +82,9 @@ TEMPLATE_TEST_CASE_SIG("Lanes: arithmetic, comparisons and select give each lane
         const F sum = a + b, difference = a - b, product = a * b, quotient = a / b, affine = F(0.5f) + a * 2.0f + b * b;
         const pipeline::LaneMask<N> less = a < b;
         const F chosen = pipeline::select(less, a, b);
+        // Masks joined by & and | (detail::unfoldable's case: a comparison and a NaN test).
+        const pipeline::LaneMask<N> both = (a < b) & (a > -50.0f), either = (a > b) | (b != b);
+        const F d3d_max = pipeline::select(either, a, b), inside = pipeline::select(both, a, F(7.0f));
         unsigned bits = 0;
         for (int i = 0; i < N; ++i) {
             const float x = a[i], y = b[i];
@@ -92,6 +95,10 @@ TEMPLATE_TEST_CASE_SIG("Lanes: arithmetic, comparisons and select give each lane
             CHECK(same_bits(affine[i], 0.5f + x * 2.0f + y * y));
             CHECK(less[i] == (x < y));
             CHECK(same_bits(chosen[i], x < y ? x : y));
+            CHECK(both[i] == (x < y && x > -50.0f));
+            CHECK(either[i] == (x > y || y != y));
+            CHECK(same_bits(d3d_max[i], x > y || y != y ? x : y));
+            CHECK(same_bits(inside[i], x < y && x > -50.0f ? x : 7.0f));
             bits |= (x < y ? 1u : 0u) << i;
         }
         CHECK(less.bits() == bits);

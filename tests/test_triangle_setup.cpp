@@ -66,8 +66,8 @@ TEST_CASE("triangle setup: a triangle snapped first sets up as from its screen v
     const raster::ScreenVertex v[3] = {at(1.3f, 2.7f), at(40.1f, 5.05f), at(9.9f, 50.5f)};
     const raster::SnappedTriangle t = raster::snap_triangle(v[0], v[1], v[2]);
     CHECK(t.area2 == raster::snapped_area2(v[0], v[1], v[2]));
-    CHECK(t.x[1] == raster::snap_to_fixed(40.1f));
-    CHECK(t.y[2] == raster::snap_to_fixed(50.5f));
+    CHECK(t.p[1].x == raster::snap_to_fixed(40.1f));
+    CHECK(t.p[2].y == raster::snap_to_fixed(50.5f));
     const auto a = raster::setup_triangle(t, clip, true);
     const auto b = raster::setup_triangle(v[0], v[1], v[2], clip, true);
     REQUIRE(a.has_value());
