@@ -333,7 +333,7 @@ void register_pixel_stage(const std::string& name, void (*setup)(benchmark::Stat
     __builtin_cpu_init();  // before static constructors have run it: the native width is asked here
     const int native = int(pipeline::native_lane_width());
     for (const int lanes : {1, 8, native}) {
-        if (lanes == 8 && native != 16) continue;  // 8 is native, or not native
+        if (lanes == 8 && native != 16) continue;  // 8 only beside 16 (registered once, as native, on AVX2)
         benchmark::RegisterBenchmark(("BM_PixelStage/" + name + "/lanes:" + std::to_string(lanes)).c_str(),
                                      [setup, lanes](benchmark::State& st) {
                                          Frame f(1, lanes);
