@@ -175,7 +175,20 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
             Lanes<4>::Vector channel[4], texels[4];
             for (int c = 0; c < 4; ++c) std::memcpy(&channel[c], reinterpret_cast<const float*>(&colour[c].v) + g, 16);
             transpose4(channel, texels);  // its own inverse
-            store_quad(g / 4, reinterpret_cast<const std::byte*>(texels), 16);
+            const unsigned m = (keep >> g) & 15u;
+            for (int row = 0; row < 2; ++row) {
+                const unsigned pair = (m >> (2 * row)) & 3u;
+                if (pair == 0u) continue;  // (a bottom row past the target's is never kept)
+                float* at = reinterpret_cast<float*>(target.texel_address(qx[g / 4], qy[g / 4] + row));
+                if (pair == 3u) {  // a row's two texels joined in registers: one store, no stall
+                    const auto both = __builtin_shufflevector(texels[2 * row], texels[2 * row + 1], 0, 1, 2, 3, 4, 5, 6, 7);
+                    std::memcpy(at, &both, sizeof both);
+                } else if (pair == 1u) {
+                    std::memcpy(at, &texels[2 * row], 16);
+                } else {
+                    std::memcpy(at + 4, &texels[2 * row + 1], 16);
+                }
+            }
         }
         return;
     case raster::Format::R8G8B8A8_UNORM: {  // float4_to_unorm8x4: clamp (NaN to 0), * 255 + 0.5, truncate

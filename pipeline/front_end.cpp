@@ -11,6 +11,44 @@ raster::ScreenVertex project(const float* p, const raster::Viewport& vp) {
             vp.min_depth + nz * (vp.max_depth - vp.min_depth), inv_w};
 }
 
+namespace {
+/// project, where the result is not NaN: float overflow in the clipper (w near FLT_MAX times
+/// the guard band) can make a clipped vertex NaN, and D3D11 discards such a primitive
+/// (functional spec 15.16.1).
+bool project_defined(const float* clip_position, const raster::Viewport& viewport, raster::ScreenVertex& screen) {
+    screen = project(clip_position, viewport);
+    return !(std::isnan(screen.x) || std::isnan(screen.y) || std::isnan(screen.z));
+}
+
+/// The edges a triangle that no plane cut has in the wireframe outline: all three.
+constexpr unsigned whole_outline = 7u;
+}  // namespace
+
+PreparedVertex prepare_vertex(const float* clip_position, const raster::Viewport& viewport,
+                              const raster::GuardBand& band) {
+    PreparedVertex prepared;
+    prepared.accepted = !raster::has_non_finite_position(clip_position) &&
+                        raster::inside_clip_volume(clip_position, band) &&
+                        project_defined(clip_position, viewport, prepared.screen);
+    return prepared;
+}
+
+void clip_and_setup_prepared(const float* const (&vertices)[3], const PreparedVertex* const (&prepared)[3], int stride,
+                             std::uint32_t primitive_id, const raster::Viewport& viewport,
+                             const raster::GuardBand& band, raster::ClipBuffer& scratch, raster::SetupBuffer& out,
+                             FrontEndCounters& counters) {
+    // (A stride clip_primitive refuses goes there for its error.)
+    if (prepared[0]->accepted && prepared[1]->accepted && prepared[2]->accepted && stride >= 4 &&
+        stride <= raster::max_vertex_floats) {
+        // clip_and_setup's path for a triangle no plane cuts, its vertices' work done already.
+        const raster::ScreenVertex v[3] = {prepared[0]->screen, prepared[1]->screen, prepared[2]->screen};
+        const float* const a[3] = {vertices[0] + 4, vertices[1] + 4, vertices[2] + 4};
+        out.add_triangle(v, a, primitive_id, whole_outline);
+        return;
+    }
+    clip_and_setup(std::span<const float* const>(vertices), stride, primitive_id, viewport, band, scratch, out, counters);
+}
+
 void clip_and_setup(std::span<const float* const> vertices, int stride, std::uint32_t primitive_id,
                     const raster::Viewport& viewport, const raster::GuardBand& band, raster::ClipBuffer& scratch,
                     raster::SetupBuffer& out, FrontEndCounters& counters) {
@@ -28,10 +66,7 @@ void clip_and_setup(std::span<const float* const> vertices, int stride, std::uin
     }
     raster::ScreenVertex screen[raster::max_clipped_vertices];
     for (int i = 0; i < n; ++i) {
-        screen[i] = project(clipped[i], viewport);
-        // Float overflow in the clipper (w near FLT_MAX times the guard band) can make a clipped
-        // vertex NaN; D3D11 discards such a primitive (functional spec 15.16.1).
-        if (std::isnan(screen[i].x) || std::isnan(screen[i].y) || std::isnan(screen[i].z)) {
+        if (!project_defined(clipped[i], viewport, screen[i])) {
             ++counters.non_finite;
             return;
         }
@@ -47,7 +82,7 @@ void clip_and_setup(std::span<const float* const> vertices, int stride, std::uin
         for (int i = 1; i + 1 < n; ++i) {
             const raster::ScreenVertex v[3] = {screen[0], screen[i], screen[i + 1]};
             const float* const a[3] = {attributes(0), attributes(i), attributes(i + 1)};
-            const unsigned outline = (i == 1 ? 1u : 0u) | 2u | (i + 2 == n ? 4u : 0u);
+            const unsigned outline = n == 3 ? whole_outline : (i == 1 ? 1u : 0u) | 2u | (i + 2 == n ? 4u : 0u);
             out.add_triangle(v, a, primitive_id, outline);
         }
     }

@@ -42,6 +42,25 @@ void clip_and_setup(std::span<const float* const> vertices, int stride, std::uin
                     const raster::Viewport& viewport, const raster::GuardBand& band, raster::ClipBuffer& scratch,
                     raster::SetupBuffer& out, FrontEndCounters& counters);
 
+/// clip_and_setup's work on one vertex, done once for a vertex that several triangles share (a
+/// patch's domain points): its screen position where no clip plane cuts it.
+struct PreparedVertex {
+    raster::ScreenVertex screen;  ///< divided by w and in the viewport, where accepted
+    bool accepted = false;        ///< finite, inside every clip plane, and projected without NaN
+};
+
+/// The vertex (clip position first) prepared for clip_and_setup_prepared.
+PreparedVertex prepare_vertex(const float* clip_position, const raster::Viewport& viewport,
+                              const raster::GuardBand& band);
+
+/// clip_and_setup for a triangle whose vertices were prepared (prepare_vertex): set up at once
+/// from the prepared screen positions where all three are accepted, else clip_and_setup itself.
+/// The same primitives either way.
+void clip_and_setup_prepared(const float* const (&vertices)[3], const PreparedVertex* const (&prepared)[3], int stride,
+                             std::uint32_t primitive_id, const raster::Viewport& viewport,
+                             const raster::GuardBand& band, raster::ClipBuffer& scratch, raster::SetupBuffer& out,
+                             FrontEndCounters& counters);
+
 /// Vertices per piece of the parallel vertex stage.
 inline constexpr std::size_t vertices_per_chunk = 1024;
 /// Primitives per front-end chunk: fixed, so that the work split never depends on the threads.
@@ -55,6 +74,7 @@ struct FrontEndScratch {
     TessellatorOutput tessellated;    ///< one patch's domain points and primitives
     std::vector<std::byte> domain_out;  ///< one patch's domain-stage outputs
     std::vector<std::byte> emitted;     ///< one primitive's geometry-stage outputs
+    std::vector<std::byte> prepared;    ///< one patch's domain points prepared (PreparedVertex)
 };
 
 /// One chunk's output: its primitives set up, merged in chunk order after the front end.
@@ -301,6 +321,26 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
             chunk.domain_points += points.size();
             const auto& indices = scratch.tessellated.indices;
             const int k = int(indices_per_primitive(Shader::output_topology));
+            if constexpr (!HasGeometryStage<Shader> && std::is_same_v<DOut, Last>) {
+                if (k == 3) {
+                    // Each domain point clip-tested and projected once for the triangles sharing it.
+                    PreparedVertex* prepared = scratch_array<PreparedVertex>(scratch.prepared, points.size());
+                    for (std::size_t i = 0; i < points.size(); ++i) {
+                        prepared[i] = prepare_vertex(reinterpret_cast<const float*>(&domain_out[i]), viewport, band);
+                    }
+                    for (std::size_t i = 0; i + 3 <= indices.size(); i += 3) {
+                        const float* corners[3];
+                        const PreparedVertex* ready[3];
+                        for (std::size_t j = 0; j < 3; ++j) {
+                            corners[j] = reinterpret_cast<const float*>(&domain_out[indices[i + j]]);
+                            ready[j] = &prepared[indices[i + j]];
+                        }
+                        clip_and_setup_prepared(corners, ready, stride, std::uint32_t(p), viewport, band, scratch.clip,
+                                                chunk.primitives, chunk.counters);
+                    }
+                    continue;
+                }
+            }
             for (std::size_t i = 0; i + std::size_t(k) <= indices.size(); i += std::size_t(k)) {
                 const DOut* corners[3];
                 for (int j = 0; j < k; ++j) corners[j] = &domain_out[indices[i + std::size_t(j)]];

@@ -464,25 +464,86 @@ inline typename LaneMask<N>::Vector gather_words(const std::byte* base, typename
     return words;
 }
 
+/// Whether 16 texel indices are four quads side by side, two rows of eight texels of a level
+/// `width` wide (lane 4q + j at index[0] + 2q + (j & 1) + width (j >> 1)): a point sample at the
+/// pixels of a full-screen pass, whose two rows of texels are then loaded whole.
+inline bool side_by_side_quads(LaneMask<16>::Vector index, std::int32_t width) noexcept {
+    using Ints = LaneMask<16>::Vector;
+    const Ints across = {0, 1, 0, 1, 2, 3, 2, 3, 4, 5, 4, 5, 6, 7, 6, 7};
+    const Ints down = {0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1};
+    const Ints first = __builtin_shufflevector(index, index, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0);
+    return LaneMask<16>{index != first + across + down * width}.bits() == 0u;
+}
+
+/// The lanes of side_by_side_quads' texels of four floats (R32G32B32A32_FLOAT), from the two
+/// rows of eight starting at `first`, `pitch` bytes apart: four loads and eight shuffles for
+/// what is sixteen loads and transposes otherwise.
+inline LaneVec<4, Lanes<16>> load_side_by_side_quads4(const std::byte* first, std::size_t pitch) noexcept {
+    using V = Lanes<16>::Vector;
+    V a, b, c, d;  // texels 0-3 and 4-7 of the first row, then of the second
+    std::memcpy(&a, first, sizeof a);
+    std::memcpy(&b, first + sizeof a, sizeof b);
+    std::memcpy(&c, first + pitch, sizeof c);
+    std::memcpy(&d, first + pitch + sizeof c, sizeof d);
+    // Channels 0 and 1 (then 2 and 3) of two quads: lane 8 k + 4 q + j is channel k of quad q's
+    // lane j, the texel (j >> 1 ? second row : first row)[2 q + (j & 1)].
+    const V xy_left = __builtin_shufflevector(a, c, 0, 4, 16, 20, 8, 12, 24, 28, 1, 5, 17, 21, 9, 13, 25, 29);
+    const V zw_left = __builtin_shufflevector(a, c, 2, 6, 18, 22, 10, 14, 26, 30, 3, 7, 19, 23, 11, 15, 27, 31);
+    const V xy_right = __builtin_shufflevector(b, d, 0, 4, 16, 20, 8, 12, 24, 28, 1, 5, 17, 21, 9, 13, 25, 29);
+    const V zw_right = __builtin_shufflevector(b, d, 2, 6, 18, 22, 10, 14, 26, 30, 3, 7, 19, 23, 11, 15, 27, 31);
+    LaneVec<4, Lanes<16>> out;
+    out.x = Lanes<16>(__builtin_shufflevector(xy_left, xy_right, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23));
+    out.y = Lanes<16>(__builtin_shufflevector(xy_left, xy_right, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31));
+    out.z = Lanes<16>(__builtin_shufflevector(zw_left, zw_right, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23));
+    out.w = Lanes<16>(__builtin_shufflevector(zw_left, zw_right, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31));
+    return out;
+}
+
+/// The lanes of side_by_side_quads' 32-bit texels, from the two rows of eight starting at
+/// `first`, `pitch` bytes apart: two loads and a shuffle.
+inline Lanes<16> load_side_by_side_quads1(const std::byte* first, std::size_t pitch) noexcept {
+    Lanes<8>::Vector top, bottom;
+    std::memcpy(&top, first, sizeof top);
+    std::memcpy(&bottom, first + pitch, sizeof bottom);
+    return Lanes<16>(__builtin_shufflevector(top, bottom, 0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15));
+}
+
 /// The texels of level `s` at texel indices y * width + x, one per lane (a gather), converted
 /// as Surface::load converts them: the same bits.
 template <int N>
 inline LaneVec<4, Lanes<N>> gather_texels(const raster::Surface& s, typename LaneMask<N>::Vector index) noexcept {
     using Ints = typename LaneMask<N>::Vector;
     using Floats = typename Lanes<N>::Vector;
+    const std::byte* base = s.bytes().data();
+    const raster::Format format = s.format();
+    if constexpr (N == 16) {
+        // Every lane's texel read as the gather reads it, so the same bits.
+        const bool floats4 = format == raster::Format::R32G32B32A32_FLOAT;
+        const bool floats1 = format == raster::Format::R32_FLOAT || format == raster::Format::D32_FLOAT;
+        if ((floats4 || floats1) && side_by_side_quads(index, s.width())) {
+            const std::size_t bytes = floats4 ? 16 : 4;
+            const std::byte* first = base + std::size_t(index[0]) * bytes;
+            const std::size_t pitch = std::size_t(s.width()) * bytes;
+            if (floats4) return load_side_by_side_quads4(first, pitch);
+            return {load_side_by_side_quads1(first, pitch), Lanes<16>(0.0f), Lanes<16>(0.0f), Lanes<16>(1.0f)};
+        }
+    }
     std::int32_t at[N];  // read as an array (see LaneMask::lanes)
     std::memcpy(at, &index, sizeof at);
-    const std::byte* base = s.bytes().data();
-    LaneVec<4, Lanes<N>> out;
-    switch (s.format()) {
-    case raster::Format::R32G32B32A32_FLOAT:
-        for (int g = 0; g < N; g += 4) {
+    LaneVec<4, Lanes<N>> out{};  // (zeroed: GCC sees the switch below miss a format)
+    switch (format) {
+    case raster::Format::R32G32B32A32_FLOAT: {
+        // Each quad's four texels transposed, the channels joined in registers (join_quads).
+        Lanes<4> part[4][N / 4];
+        for (int g = 0; g < N / 4; ++g) {
             Lanes<4>::Vector texel[4], channel[4];
-            for (int i = 0; i < 4; ++i) std::memcpy(&texel[i], base + std::size_t(at[g + i]) * 16, 16);
+            for (int i = 0; i < 4; ++i) std::memcpy(&texel[i], base + std::size_t(at[4 * g + i]) * 16, 16);
             transpose4(texel, channel);
-            for (int c = 0; c < 4; ++c) std::memcpy(reinterpret_cast<float*>(&out[c].v) + g, &channel[c], 16);
+            for (int c = 0; c < 4; ++c) part[c][g] = Lanes<4>(channel[c]);
         }
+        for (int c = 0; c < 4; ++c) out[c] = join_quads<N>(part[c]);
         return out;
+    }
     case raster::Format::R8G8B8A8_UNORM: {
         const Ints w = gather_words<N>(base, index);
         for (int c = 0; c < 4; ++c) {  // unorm8_to_float: value * (1 / 255)

@@ -69,6 +69,8 @@ unsigned outcode(const float* v, const GuardBand& b) {
 }
 }  // namespace
 
+bool inside_clip_volume(const float* v, const GuardBand& band) { return outcode(v, band) == 0; }
+
 int clip_primitive(std::span<const float* const> in, int stride, const GuardBand& band, ClipBuffer& out,
                    const float* (&result)[max_clipped_vertices]) {
     if (stride < 4 || stride > max_vertex_floats) {

@@ -42,6 +42,10 @@ struct ClipBuffer {
 /// True when any of a vertex's position components is NaN or infinite.
 bool has_non_finite_position(const float* vertex);
 
+/// True where no plane of clip_primitive (the guard band's, near, far, the minimum w) has the
+/// vertex (position first) outside it: a primitive of such vertices needs no clipping.
+bool inside_clip_volume(const float* vertex, const GuardBand& band);
+
 /// Clips a point (1), line (2) or triangle (3) whose vertices are `stride` floats each (position
 /// first) and returns the vertex count of what is left (0 when nothing is), with `result`
 /// pointing at its vertices: the input itself when no plane cuts it (the common case, which

@@ -169,6 +169,7 @@ void triangle_block_runs(const PrimitiveSetup& s, const Rect& r, Emit&& emit) {
 typedef double weights_d4 __attribute__((vector_size(32)));
 typedef float weights_f4 __attribute__((vector_size(16)));
 typedef float weights_f8 __attribute__((vector_size(32)));
+typedef double weights_d8 __attribute__((vector_size(64)));
 
 template <class Sink>
 void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
@@ -224,30 +225,30 @@ template <class Sink>
 void rasterize_rows(const PrimitiveSetup& s, const Rect& clip, Sink&& sink) {
     const Rect r = intersect(s.bounds, clip);
     if (r.empty()) return;
-    using d4 = detail::weights_d4;
-    using f4 = detail::weights_f4;
+    using d8 = detail::weights_d8;
     using f8 = detail::weights_f8;
-    // The two halves joined in registers (detail's note on stores).
-    const auto join = [](f4 low, f4 high) { return __builtin_shufflevector(low, high, 0, 1, 2, 3, 4, 5, 6, 7); };
     const std::int64_t step = subpixel_one;
-    const d4 left1 = d4{0, 1, 2, 3} * double(step * s.a[1]), right1 = d4{4, 5, 6, 7} * double(step * s.a[1]);
-    const d4 left2 = d4{0, 1, 2, 3} * double(step * s.a[2]), right2 = d4{4, 5, 6, 7} * double(step * s.a[2]);
+    const d8 along1 = d8{0, 1, 2, 3, 4, 5, 6, 7} * double(step * s.a[1]);
+    const d8 along2 = d8{0, 1, 2, 3, 4, 5, 6, 7} * double(step * s.a[2]);
+    // Stepped from block to block and row to row in doubles, which hold the exact values
+    // (detail's note on weights): the sums rasterize_triangle steps to, without a multiply.
+    const double block1 = double(detail::block_size * step * s.a[1]), row1 = double(step * s.b[1]);
+    const double block2 = double(detail::block_size * step * s.a[2]), row2 = double(step * s.b[2]);
     detail::triangle_block_runs(s, r, [&](int by, int y0, int y1, int run, int run_end, const std::uint64_t* masks) {
-        for (int y = y0; y < y1; ++y) {
-            const std::int64_t py = pixel_centre(by + y);
-            for (int bx = run; bx < run_end; bx += detail::block_size) {
+        const std::int64_t py0 = pixel_centre(by + y0);
+        double start1 = double(s.a[1] * pixel_centre(run) + s.b[1] * py0 + s.c[1]);
+        double start2 = double(s.a[2] * pixel_centre(run) + s.b[2] * py0 + s.c[2]);
+        for (int y = y0; y < y1; ++y, start1 += row1, start2 += row2) {
+            double e1 = start1, e2 = start2;
+            for (int bx = run; bx < run_end; bx += detail::block_size, e1 += block1, e2 += block2) {
                 const unsigned mask = unsigned(masks[(bx - run) / detail::block_size] >> (8 * y)) & 0xffu;
                 if (mask == 0) continue;
                 RowFragment f;
                 f.x = bx;
                 f.y = by + y;
                 f.mask = mask;
-                const double e1 = double(s.a[1] * pixel_centre(bx) + s.b[1] * py + s.c[1]);
-                const double e2 = double(s.a[2] * pixel_centre(bx) + s.b[2] * py + s.c[2]);
-                const f8 l1 = join(__builtin_convertvector(left1 + e1, f4), __builtin_convertvector(right1 + e1, f4)) *
-                              s.inv_area2;
-                const f8 l2 = join(__builtin_convertvector(left2 + e2, f4), __builtin_convertvector(right2 + e2, f4)) *
-                              s.inv_area2;
+                const f8 l1 = __builtin_convertvector(along1 + e1, f8) * s.inv_area2;
+                const f8 l2 = __builtin_convertvector(along2 + e2, f8) * s.inv_area2;
                 std::memcpy(f.l1.data(), &l1, sizeof l1);
                 std::memcpy(f.l2.data(), &l2, sizeof l2);
                 sink(f);

@@ -563,6 +563,44 @@ TEMPLATE_TEST_CASE_SIG("Every vertex stage on lanes matches its one-lane calls, 
     }
 }
 
+TEMPLATE_TEST_CASE_SIG("Point samples at the pixels of side-by-side quads (a full-screen pass) match one lane",
+                       "[lanes][texture]", ((int N), N), 4, 8, 16) {
+    // At 16 lanes, four quads side by side read their two rows of texels whole (gather_texels);
+    // at the right and bottom edges clamping repeats texels and the lanes gather one by one.
+    const auto format = GENERATE(raster::Format::R32G32B32A32_FLOAT, raster::Format::R32_FLOAT,
+                                 raster::Format::D32_FLOAT, raster::Format::R8G8B8A8_UNORM);
+    const int w = 21, h = 6;
+    const raster::Surface level = pattern(w, h, format == raster::Format::D32_FLOAT ? raster::Format::R32_FLOAT : format);
+    raster::Surface target(w, h, format);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) target.store(x, y, level.load(x, y));
+    const pipeline::TextureView view(target);
+    const pipeline::SamplerState sampler = shaders::point_clamp_sampler();
+    int whole = 0;
+    for (int y0 = 0; y0 < h; y0 += 1) {
+        for (int x0 = 0; x0 < w; x0 += 2) {
+            LaneVec<2, Lanes<N>> uv;
+            for (int i = 0; i < N; ++i) {  // lane 4 q + j: pixel (x0 + 2 q + (j & 1), y0 + (j >> 1))
+                uv.x[i] = (float(x0 + 2 * (i / 4) + (i & 1)) + 0.5f) / float(w);
+                uv.y[i] = (float(y0 + ((i >> 1) & 1)) + 0.5f) / float(h);
+            }
+            if constexpr (N == 16) {
+                const bool inside = x0 + 8 <= w && y0 + 2 <= h;
+                const auto index = pipeline::detail::point_texels<pipeline::TextureAddressMode::Clamp>(uv.y, h) * w +
+                                   pipeline::detail::point_texels<pipeline::TextureAddressMode::Clamp>(uv.x, w);
+                CHECK(pipeline::detail::side_by_side_quads(index, w) == inside);
+                whole += inside ? 1 : 0;
+            }
+            const LaneVec<4, Lanes<N>> wide = view.SampleLevel(sampler, uv, 0.0f);
+            for (int i = 0; i < N; ++i) {
+                INFO("format " << raster::format_name(format) << ", quads at " << x0 << ", " << y0 << ", lane " << i);
+                CHECK(same_bits(pipeline::lane(wide, i), view.SampleLevel(sampler, pipeline::lane(uv, i), 0.0f)));
+            }
+        }
+    }
+    if constexpr (N == 16) CHECK(whole == 7 * 5);  // x0 = 0 .. 12, y0 = 0 .. 4
+}
+
 TEMPLATE_TEST_CASE_SIG("Level-0 bilinear and point SampleLevel on lanes at extreme coordinates match one lane",
                        "[lanes][texture]", ((int N), N), 4, 8, 16) {
     const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
