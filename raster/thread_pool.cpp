@@ -1,7 +1,6 @@
 #include "raster/thread_pool.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <stdexcept>
 #include <string>
 
@@ -9,24 +8,7 @@ namespace tessera::raster {
 
 namespace {
 constexpr int max_threads = 256;
-
-/// Waits awake until ready() or about 50 microseconds have passed. A frame's parallel_for calls
-/// come a few hundred microseconds apart or less, and a sleeping thread takes tens of
-/// microseconds to wake, twice a call (the workers, then the caller): ms a frame.
-template <class Ready>
-void await_briefly(Ready ready) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(50);
-    for (;;) {
-        for (int i = 0; i < 32; ++i) {
-            if (ready()) return;
-#if defined(__x86_64__) || defined(__i386__)
-            __builtin_ia32_pause();
-#endif
-        }
-        if (std::chrono::steady_clock::now() >= until) return;
-    }
 }
-}  // namespace
 
 ThreadPool::ThreadPool(int threads) {
     if (threads < 0 || threads > max_threads) {
@@ -34,8 +16,6 @@ ThreadPool::ThreadPool(int threads) {
                                     std::to_string(max_threads));
     }
     if (threads == 0) threads = std::max(1, int(std::thread::hardware_concurrency()));
-    // More threads than cores: a thread awake and waiting would take a core from one working.
-    spin_ = unsigned(threads) <= std::thread::hardware_concurrency();
     shares_ = std::make_unique<Share[]>(std::size_t(threads));
     for (int i = 1; i < threads; ++i) workers_.emplace_back([this, i] { run_worker(i); });
 }
@@ -74,7 +54,6 @@ void ThreadPool::stop_handing_out() {
 void ThreadPool::run_worker(int worker) {
     std::uint64_t seen = 0;
     for (;;) {
-        if (spin_) await_briefly([&] { return generation_.load(std::memory_order_acquire) != seen; });
         const TaskRef* job;
         {
             std::unique_lock lock(mutex_);
@@ -113,7 +92,6 @@ void ThreadPool::parallel_for(std::size_t count, TaskRef fn) {
     }
     wake_.notify_all();
     drain(fn, 0);
-    if (spin_) await_briefly([&] { return finished_.load(std::memory_order_acquire) == workers_.size(); });
     std::exception_ptr error;
     {
         std::unique_lock lock(mutex_);

@@ -29,8 +29,8 @@ private:
     void (*call_)(const void*, std::size_t, int);
 };
 
-/// The renderer's worker threads: size() - 1 threads that sleep between parallel_for calls
-/// (after a moment awake, where there are cores enough), plus the calling thread.
+/// The renderer's worker threads: size() - 1 threads that sleep between parallel_for calls,
+/// plus the calling thread.
 class ThreadPool {
 public:
     /// threads: how many run a parallel_for, the caller included; 0 means the hardware's
@@ -64,11 +64,8 @@ private:
         std::size_t end = 0;
     };
     std::unique_ptr<Share[]> shares_;
-    // Changed under mutex_ (for the condition variables), read without it by a thread that
-    // waits awake for a moment before it sleeps (spin_).
-    std::atomic<std::size_t> finished_{0};  ///< workers done with the current generation
-    std::atomic<std::uint64_t> generation_{0};
-    bool spin_ = false;  ///< no more threads than cores: a waiting thread stays awake a moment
+    std::size_t finished_ = 0;  ///< workers done with the current generation
+    std::uint64_t generation_ = 0;
     bool stopping_ = false;
     std::exception_ptr error_;
 };
