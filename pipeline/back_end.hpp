@@ -282,15 +282,13 @@ inline void interpolate_batch(QuadBatch<N>& b, int stride, Lanes<N>* across) noe
         }
         return;
     }
-    const auto eval = [&](int plane) {  // each quad's primitive's coefficients
-        Lanes<4> a[quads], s1[quads], s2[quads];
+    const auto eval = [&](int plane) {  // each quad with its primitive's coefficients, then joined
+        Lanes<4> value[quads];
         for (int q = 0; q < quads; ++q) {
             const float* p = b.from[q]->planes + 3 * plane;
-            a[q] = Lanes<4>(p[0]);
-            s1[q] = Lanes<4>(p[1]);
-            s2[q] = Lanes<4>(p[2]);
+            value[q] = Lanes<4>(p[0]) + b.l1[q] * p[1] + b.l2[q] * p[2];
         }
-        return join_quads<N>(a) + b1 * join_quads<N>(s1) + b2 * join_quads<N>(s2);
+        return join_quads<N>(value);
     };
     across[2] = eval(0);
     // 1 / w evaluated in every lane: an affine primitive's steps are 0, so the same bits.
