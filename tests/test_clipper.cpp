@@ -1,13 +1,16 @@
 // Clipping in homogeneous space: near and far planes, behind the camera, the guard band.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "pipeline/front_end.hpp"
 #include "raster/clipper.hpp"
 #include "raster_harness.hpp"
 
@@ -148,5 +151,65 @@ TEST_CASE("NaN or infinite positions drop the primitive", "[clip]") {
         pipeline::DrawStats stats;
         CHECK(draw(tri, &stats).empty());
         CHECK(stats.non_finite == 1);
+    }
+}
+
+TEST_CASE("clip_and_setup_prepared sets up what clip_and_setup sets up, counters included", "[clipper]") {
+    // Clip-space triangles of 4 + 2 floats sharing a pool of vertices: inside, past each plane
+    // (the guard band's too), behind the camera, at w = 0, and NaN or infinite.
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    std::vector<std::array<float, 6>> pool = {
+        {0.1f, 0.2f, 0.5f, 1.0f, 1.0f, 2.0f},   {-0.5f, 0.4f, 0.2f, 1.0f, 3.0f, 4.0f},
+        {0.3f, -0.6f, 0.9f, 2.0f, 5.0f, 6.0f},  {0.0f, 0.0f, -0.5f, 1.0f, 7.0f, 8.0f},   // before the near plane
+        {0.2f, 0.1f, 3.0f, 2.0f, 9.0f, 1.0f},   {1.0e6f, 0.0f, 0.5f, 1.0f, 2.0f, 3.0f},  // past far; past the guard band
+        {0.1f, 0.1f, 0.5f, -1.0f, 4.0f, 5.0f},  {0.0f, 0.0f, 0.0f, 0.0f, 6.0f, 7.0f},    // behind the camera; w = 0
+        {nan, 0.0f, 0.5f, 1.0f, 8.0f, 9.0f},    {0.0f, inf, 0.5f, 1.0f, 1.0f, 1.0f},
+        {-0.9f, -0.9f, 0.1f, 1.0f, 2.0f, 2.0f}, {0.9f, 0.8f, 0.99f, 1.0f, 3.0f, 3.0f}};
+    const raster::Viewport viewport{0.0f, 0.0f, 64.0f, 48.0f, 0.0f, 1.0f};
+    const raster::GuardBand band = raster::guard_band(viewport);
+    raster::RasterizerState state;
+    state.cull = raster::CullMode::None;
+    raster::SetupBuffer plain, prepared;
+    plain.reset(2, raster::viewport_rect(viewport, 64, 48), state);
+    prepared.reset(2, raster::viewport_rect(viewport, 64, 48), state);
+    pipeline::FrontEndCounters plain_counts, prepared_counts;
+    raster::ClipBuffer scratch;
+    std::vector<pipeline::PreparedVertex> ready;
+    for (const auto& v : pool) ready.push_back(pipeline::prepare_vertex(v.data(), viewport, band));
+    CHECK(ready[0].accepted);
+    CHECK_FALSE(ready[3].accepted);
+    CHECK_FALSE(ready[5].accepted);
+    CHECK_FALSE(ready[7].accepted);
+    CHECK_FALSE(ready[8].accepted);
+    std::uint32_t id = 0;
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+        for (std::size_t j = 0; j < pool.size(); ++j) {
+            for (std::size_t k = 0; k < pool.size(); k += 3) {
+                const float* const corners[3] = {pool[i].data(), pool[j].data(), pool[k].data()};
+                const pipeline::PreparedVertex* const prepared_corners[3] = {&ready[i], &ready[j], &ready[k]};
+                pipeline::clip_and_setup(std::span<const float* const>(corners), 6, id, viewport, band, scratch, plain,
+                                         plain_counts);
+                pipeline::clip_and_setup_prepared(corners, prepared_corners, 6, id, viewport, band, scratch, prepared,
+                                                  prepared_counts);
+                ++id;
+            }
+        }
+    }
+    CHECK(plain_counts.non_finite == prepared_counts.non_finite);
+    CHECK(plain_counts.clipped_away == prepared_counts.clipped_away);
+    CHECK(plain_counts.non_finite > 0);
+    CHECK(plain_counts.clipped_away > 0);
+    REQUIRE(plain.primitives().size() == prepared.primitives().size());
+    REQUIRE(plain.primitives().size() > 100);
+    CHECK(plain.stats().culled == prepared.stats().culled);
+    for (std::size_t p = 0; p < plain.primitives().size(); ++p) {
+        const raster::PrimitiveSetup& a = plain.primitives()[p];
+        const raster::PrimitiveSetup& b = prepared.primitives()[p];
+        INFO("primitive " << p << ", id " << a.primitive_id);
+        CHECK(a.primitive_id == b.primitive_id);
+        CHECK((a.a == b.a && a.b == b.b && a.c == b.c && a.threshold == b.threshold));
+        CHECK((a.bounds.left == b.bounds.left && a.bounds.top == b.bounds.top && a.bounds.right == b.bounds.right &&
+               a.bounds.bottom == b.bounds.bottom));
+        CHECK(std::memcmp(plain.planes(a), prepared.planes(b), sizeof(float) * 3 * (2 + 2)) == 0);
     }
 }
