@@ -154,7 +154,9 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
                         const LaneVec<4, Lanes<N>>& colour) {
     using F = Lanes<N>;
     // Writes quad q's kept texels of `bytes` each from `from` (four in lane order: 4q and 4q + 1
-    // side by side in one row, 4q + 2 and 4q + 3 in the next), a row's two at once where both are.
+    // side by side in one row, 4q + 2 and 4q + 3 in the next). A row's two small texels go in
+    // one store; 16-byte texels one by one, each straight from its register (one load of two
+    // just-made stores would stall on store forwarding).
     const auto store_quad = [&](int q, const std::byte* from, std::size_t bytes) {
         const unsigned m = (keep >> (4 * q)) & 15u;
         if (m == 0) return;
@@ -163,9 +165,12 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
             if (pair == 0u) continue;  // (a bottom row past the target's is never kept)
             std::byte* at = target.texel_address(qx[q], qy[q] + row);
             const std::size_t first = std::size_t(2 * row) * bytes;
-            if (pair == 3u) std::memcpy(at, from + first, 2 * bytes);
-            else if (pair == 1u) std::memcpy(at, from + first, bytes);
-            else std::memcpy(at + bytes, from + first + bytes, bytes);
+            if (pair == 3u && bytes < 16) {
+                std::memcpy(at, from + first, 2 * bytes);
+                continue;
+            }
+            if (pair & 1u) std::memcpy(at, from + first, bytes);
+            if (pair & 2u) std::memcpy(at + bytes, from + first + bytes, bytes);
         }
     };
     switch (target.format()) {
@@ -175,20 +180,7 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
             Lanes<4>::Vector channel[4], texels[4];
             for (int c = 0; c < 4; ++c) std::memcpy(&channel[c], reinterpret_cast<const float*>(&colour[c].v) + g, 16);
             transpose4(channel, texels);  // its own inverse
-            const unsigned m = (keep >> g) & 15u;
-            for (int row = 0; row < 2; ++row) {
-                const unsigned pair = (m >> (2 * row)) & 3u;
-                if (pair == 0u) continue;  // (a bottom row past the target's is never kept)
-                float* at = reinterpret_cast<float*>(target.texel_address(qx[g / 4], qy[g / 4] + row));
-                if (pair == 3u) {  // a row's two texels joined in registers: one store, no stall
-                    const auto both = __builtin_shufflevector(texels[2 * row], texels[2 * row + 1], 0, 1, 2, 3, 4, 5, 6, 7);
-                    std::memcpy(at, &both, sizeof both);
-                } else if (pair == 1u) {
-                    std::memcpy(at, &texels[2 * row], 16);
-                } else {
-                    std::memcpy(at + 4, &texels[2 * row + 1], 16);
-                }
-            }
+            store_quad(g / 4, reinterpret_cast<const std::byte*>(texels), 16);
         }
         return;
     case raster::Format::R8G8B8A8_UNORM: {  // float4_to_unorm8x4: clamp (NaN to 0), * 255 + 0.5, truncate

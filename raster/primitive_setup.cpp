@@ -54,8 +54,8 @@ std::optional<PrimitiveSetup> setup_triangle(const SnappedTriangle& t, const Rec
         // inside is positive whatever the winding.
         const std::int64_t a = -(to.y - from.y) * sign;
         const std::int64_t b = (to.x - from.x) * sign;
-        s.a[i] = a;
-        s.b[i] = b;
+        s.a[i] = std::int32_t(a);  // 26 bits: the difference of two snapped coordinates
+        s.b[i] = std::int32_t(b);
         s.c[i] = -(a * from.x + b * from.y);
         // With the inside on the right of the edge's direction (dx, dy) = (b, -a) in y-down
         // screen space: a left edge runs upwards (dy < 0), a top edge runs rightwards (dy = 0, dx > 0).
@@ -77,10 +77,10 @@ std::optional<PrimitiveSetup> setup_line(const ScreenVertex& v0, const ScreenVer
     if (a.x == b.x && a.y == b.y) return std::nullopt;  // a zero-length line exits no diamond
     PrimitiveSetup s;
     s.kind = PrimitiveKind::Line;
-    s.x0 = a.x;
-    s.y0 = a.y;
-    s.x1 = b.x;
-    s.y1 = b.y;
+    s.x0 = std::int32_t(a.x);  // snapped: 25 bits
+    s.y0 = std::int32_t(a.y);
+    s.x1 = std::int32_t(b.x);
+    s.y1 = std::int32_t(b.y);
     const std::int64_t dx = b.x - a.x, dy = b.y - a.y;
     s.x_major = std::llabs(dx) >= std::llabs(dy);
     s.inv_length2 = float(1.0 / double(dx * dx + dy * dy));
@@ -97,8 +97,8 @@ std::optional<PrimitiveSetup> setup_point(const ScreenVertex& v, const Rect& cli
     const FixedPoint p = snap(v);
     PrimitiveSetup s;
     s.kind = PrimitiveKind::Point;
-    s.x0 = p.x;
-    s.y0 = p.y;
+    s.x0 = std::int32_t(p.x);
+    s.y0 = std::int32_t(p.y);
     // The square [x - 1/2, x + 1/2) x [y - 1/2, y + 1/2): its left and top edges own their
     // pixel centres, so exactly one centre lies inside.
     const int px = int(floor_div(p.x - 1, subpixel_one));

@@ -25,26 +25,33 @@ enum class PrimitiveKind : std::uint8_t { Triangle, Line, Point };
 /// E_i(p) = a_i * px + b_i * py + c_i at a 16.8 fixed-point sample position, oriented so that
 /// the inside is positive; a sample is covered when E_i > threshold_i for all three, where the
 /// threshold (-1 or 0) applies the top-left rule. Lines keep their snapped end points.
+///
+/// 104 bytes, what coverage reads first: the shadow pass writes and reads some 180,000 a frame,
+/// so the size is memory traffic. A snapped coordinate fits in 25 bits (raster/fixed_point.hpp),
+/// so a, b and the end points fit in 32; c, a sum of products, needs 64.
 struct PrimitiveSetup {
-    PrimitiveKind kind = PrimitiveKind::Triangle;  ///< which rule rasterizes it
-    bool front_face = true;             ///< SV_IsFrontFace (lines and points: true)
-    bool x_major = true;                ///< lines: |dx| >= |dy|
     Rect bounds{};                      ///< pixels that may be covered (right, bottom exclusive)
     /// Triangles: the edge functions' coefficients and thresholds, per edge (see above).
     ///@{
-    std::array<std::int64_t, 3> a{}, b{}, c{}, threshold{};
+    std::array<std::int32_t, 3> a{}, b{};
+    std::array<std::int64_t, 3> c{};
+    std::array<std::int8_t, 3> threshold{};
     ///@}
-    float inv_area2 = 0.0f;             ///< triangles: 1 / (2 * area) in fixed-point units
-    /// Lines and points: the snapped end points in 16.8 fixed point.
-    ///@{
-    std::int64_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-    ///@}
-    float inv_length2 = 0.0f;           ///< lines: 1 / |end - start|^2 in fixed-point units
-    std::uint32_t attributes = 0;       ///< offset of this primitive's interpolation planes
+    PrimitiveKind kind = PrimitiveKind::Triangle;  ///< which rule rasterizes it
+    bool front_face = true;             ///< SV_IsFrontFace (lines and points: true)
+    bool x_major = true;                ///< lines: |dx| >= |dy|
     /// The three w are equal: the attribute planes are not divided by w (SetupBuffer).
     bool affine = false;
+    float inv_area2 = 0.0f;             ///< triangles: 1 / (2 * area) in fixed-point units
+    float inv_length2 = 0.0f;           ///< lines: 1 / |end - start|^2 in fixed-point units
+    std::uint32_t attributes = 0;       ///< offset of this primitive's interpolation planes
     std::uint32_t primitive_id = 0;     ///< SV_PrimitiveID
+    /// Lines and points: the snapped end points in 16.8 fixed point.
+    ///@{
+    std::int32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    ///@}
 };
+static_assert(sizeof(PrimitiveSetup) == 104, "PrimitiveSetup's layout is memory traffic: keep it compact");
 
 /// A vertex snapped to 16.8 fixed point (snap_to_fixed).
 struct FixedPoint {
