@@ -62,16 +62,32 @@ TEST_CASE("depth test with each comparison function", "[output-merger]") {
 TEST_CASE("a draw without a pixel stage tests and writes depth as the one-lane pixel stage does", "[output-merger]") {
     // The depth-only back end (rows of eight) against the one-lane stage (per pixel), bit for
     // bit and in its count, on overlapping perspective triangles over a target whose width is
-    // not a multiple of 8, with every comparison function.
+    // not a multiple of 8, with every comparison function. Large triangles are rasterized by 8 x 8
+    // blocks; small ones (a part of a tile up to 16 x 16 pixels) pixel by pixel along their rows.
     struct DepthOnly {
         test::PositionVertex vertex(const test::PositionVertex& v) const { return v; }
     };
+    const bool small = GENERATE(false, true);
+    INFO((small ? "small" : "large") << " triangles");
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> ndc(-1.6f, 1.6f), depth(0.0f, 1.0f), w(0.5f, 3.0f);
+    // Small ones have their corners at pixel centres and corners (w = 1), so that edges run
+    // through pixel centres and the top-left rule decides.
+    std::uniform_int_distribution<int> pixel(-4, 206), near(-9, 9), half(0, 1);
     std::vector<test::PositionVertex> triangles;
-    for (int i = 0; i < 3 * 120; ++i) {
-        const float vw = w(rng);
-        triangles.push_back({{ndc(rng) * vw, ndc(rng) * vw, depth(rng) * vw, vw}});
+    const int count = small ? 1200 : 120;
+    for (int t = 0; t < count; ++t) {
+        const int cx = pixel(rng), cy = pixel(rng);
+        for (int k = 0; k < 3; ++k) {
+            if (small) {
+                const float x = 2.0f * (float(cx + near(rng)) + 0.5f * float(half(rng))) / 203.0f - 1.0f;
+                const float y = 1.0f - 2.0f * (float(cy + near(rng)) + 0.5f * float(half(rng))) / 117.0f;
+                triangles.push_back({{x, y, depth(rng), 1.0f}});
+            } else {
+                const float vw = w(rng);
+                triangles.push_back({{ndc(rng) * vw, ndc(rng) * vw, depth(rng) * vw, vw}});
+            }
+        }
     }
     for (const Comparison func : {Comparison::Less, Comparison::LessEqual, Comparison::Greater, Comparison::Equal,
                                   Comparison::NotEqual, Comparison::GreaterEqual, Comparison::Always}) {
@@ -100,7 +116,7 @@ TEST_CASE("a draw without a pixel stage tests and writes depth as the one-lane p
                 for (int x = 0; x < 203; ++x) depths[pixel_stage].push_back(target.load_depth(x, y));
         }
         CHECK(counted[0] == counted[1]);
-        CHECK(counted[0] > 5000);
+        CHECK(counted[0] > (small ? 2000u : 5000u));
         int differ = 0;
         for (std::size_t i = 0; i < depths[0].size(); ++i)
             differ += std::bit_cast<std::uint32_t>(depths[0][i]) != std::bit_cast<std::uint32_t>(depths[1][i]);
