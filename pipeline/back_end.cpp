@@ -1,67 +1,11 @@
 #include "pipeline/back_end.hpp"
 
-#include <algorithm>
-
 namespace tessera::pipeline {
 
 namespace {
 
-/// Triangles whose part of the tile is at most this many pixels wide and high: their rows'
-/// edge functions are evaluated at every pixel (small_triangle_rows) instead of rejecting and
-/// accepting 8 x 8 blocks, whose tests cost more than they save on a triangle of a few blocks'
-/// corners (the shadow pass's, about 17 pixels each).
-constexpr int small_triangle_pixels = 16;
-
-typedef double Doubles8 __attribute__((vector_size(64)));
-typedef float Floats8 __attribute__((vector_size(32)));
-
-/// raster::rasterize_rows for a small triangle (s.kind == Triangle) in r = its bounds inside
-/// the tile: the same RowFragments, so the same bits, in rows within 8-pixel columns. The edge
-/// functions are exact integers below 2^53 (raster/fixed_point.hpp), so doubles hold them
-/// exactly, as rasterize_rows' do.
-template <class Sink>
-inline void small_triangle_rows(const raster::PrimitiveSetup& s, const raster::Rect& r, Sink&& sink) {
-    const std::int64_t step = raster::subpixel_one;
-    const Doubles8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
-    // E > threshold for integers E: E - (threshold + 1/2) > 0, never 0 (exact: |E| < 2^51), so
-    // the smallest of the three is positive where all pass, and its sign (kept by the
-    // conversion to float) is the coverage.
-    Doubles8 along[3];
-    double down[3], cut[3];
-    for (int i = 0; i < 3; ++i) {
-        along[i] = lane * double(step * s.a[i]);
-        down[i] = double(step * s.b[i]);
-        cut[i] = double(s.threshold[i]) + 0.5;
-    }
-    for (int x = r.left & ~7; x < r.right; x += 8) {
-        // The columns of r in this group of eight.
-        const unsigned columns = ((1u << std::min(8, r.right - x)) - 1u) & ~((1u << std::max(0, r.left - x)) - 1u);
-        double e[3];
-        for (int i = 0; i < 3; ++i) {
-            e[i] = double(s.a[i] * raster::pixel_centre(x) + s.b[i] * raster::pixel_centre(r.top) + s.c[i]);
-        }
-        for (int y = r.top; y < r.bottom; ++y, e[0] += down[0], e[1] += down[1], e[2] += down[2]) {
-            const Doubles8 e0 = along[0] + e[0], e1 = along[1] + e[1], e2 = along[2] + e[2];
-            const Doubles8 d0 = e0 - cut[0], d1 = e1 - cut[1], d2 = e2 - cut[2];
-            const Doubles8 d01 = d0 < d1 ? d0 : d1;
-            const Doubles8 least = d01 < d2 ? d01 : d2;
-            const Lanes<8> sign(__builtin_convertvector(least, Floats8));
-            const unsigned mask = ~LaneMask<8>(sign < 0.0f).bits() & columns;
-            if (mask == 0) continue;
-            raster::RowFragment f;
-            f.x = x;
-            f.y = y;
-            f.mask = mask;
-            const Floats8 l1 = __builtin_convertvector(e1, Floats8) * s.inv_area2;
-            const Floats8 l2 = __builtin_convertvector(e2, Floats8) * s.inv_area2;
-            std::memcpy(f.l1.data(), &l1, sizeof l1);
-            std::memcpy(f.l2.data(), &l2, sizeof l2);
-            sink(f);
-        }
-    }
-}
-
 /// depth_only_tile's work, inlined into a kernel per instruction set.
+template <raster::SmallTriangles Small>
 inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderTargets& targets,
                                        std::span<const raster::BinnedPrimitive> primitives,
                                        const raster::Rect& rect) {
@@ -81,12 +25,7 @@ inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderT
                 // eval_plane_quad's sum, in its order: the same bits.
                 passed += unsigned(__builtin_popcount(depth.test_row(f.x, f.y, z0 + l1 * dz1 + l2 * dz2, f.mask)));
             };
-            const raster::Rect r = raster::intersect(prim.bounds, rect);
-            if (r.right - r.left <= small_triangle_pixels && r.bottom - r.top <= small_triangle_pixels) {
-                if (!r.empty()) small_triangle_rows(prim, r, test_row);
-            } else {
-                raster::rasterize_rows(prim, rect, test_row);
-            }
+            raster::rasterize_rows<Small>(prim, rect, test_row);
             continue;
         }
         raster::rasterize(prim, rect, [&](const raster::QuadFragment& q) {
@@ -103,20 +42,20 @@ inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderT
 [[gnu::flatten]] std::uint64_t depth_only_portable(const PipelineState& state, const RenderTargets& targets,
                                                    std::span<const raster::BinnedPrimitive> primitives,
                                                    const raster::Rect& rect) {
-    return depth_only_kernel(state, targets, primitives, rect);
+    return depth_only_kernel<raster::SmallTriangles::blocks>(state, targets, primitives, rect);
 }
 
 [[gnu::target(TESSERA_LANES8_TARGET)]] [[gnu::flatten]] std::uint64_t depth_only_avx2(
     const PipelineState& state, const RenderTargets& targets, std::span<const raster::BinnedPrimitive> primitives,
     const raster::Rect& rect) {
-    return depth_only_kernel(state, targets, primitives, rect);
+    return depth_only_kernel<raster::SmallTriangles::pixels>(state, targets, primitives, rect);
 }
 
 [[gnu::target(TESSERA_LANES16_TARGET)]] [[gnu::flatten]]
 std::uint64_t depth_only_avx512(const PipelineState& state, const RenderTargets& targets,
                                 std::span<const raster::BinnedPrimitive> primitives,
                                 const raster::Rect& rect) {
-    return depth_only_kernel(state, targets, primitives, rect);
+    return depth_only_kernel<raster::SmallTriangles::pixels>(state, targets, primitives, rect);
 }
 
 }  // namespace

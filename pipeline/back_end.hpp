@@ -518,7 +518,9 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
     };
     for (const raster::BinnedPrimitive& binned : primitives) {
         const float* planes = binned.planes;
-        raster::rasterize(*binned.setup, rect, [&](const raster::QuadFragment& q) {
+        // Small triangles pixel by pixel where four doubles are one register (SmallTriangles).
+        constexpr auto small = N >= 8 ? raster::SmallTriangles::pixels : raster::SmallTriangles::blocks;
+        raster::rasterize<small>(*binned.setup, rect, [&](const raster::QuadFragment& q) {
             unsigned m = q.mask;
             // Early depth, before any interpolation, where the stage cannot discard (shade_tile's).
             if (depth && !may_discard) {

@@ -171,11 +171,109 @@ typedef float weights_f4 __attribute__((vector_size(16)));
 typedef float weights_f8 __attribute__((vector_size(32)));
 typedef double weights_d8 __attribute__((vector_size(64)));
 
+/// Triangles whose part of the clip rectangle is at most this many pixels wide and high are
+/// rasterized pixel by pixel over that part (small_triangle_quads, small_triangle_rows) instead
+/// of by 8 x 8 blocks, whose rejection and acceptance tests cost more than they save on a
+/// triangle of a few blocks' corners (the shadow pass's are about 17 pixels, the terrain's about
+/// 24). Measured on the shadow pass: 8 pixels 48 ms, 16 44-45, 32 45, blocks alone 51.
+inline constexpr int small_triangle_pixels = 16;
+
+/// Whether r (a triangle's part of the clip rectangle) is small (small_triangle_pixels).
+inline bool small_triangle(const Rect& r) {
+    return r.right - r.left <= small_triangle_pixels && r.bottom - r.top <= small_triangle_pixels;
+}
+
+}  // namespace detail
+
+/// How rasterize and rasterize_rows take a small triangle (detail::small_triangle_pixels): by
+/// 8 x 8 blocks like any other, or pixel by pixel, which is faster where four doubles fill a
+/// register (AVX2 and AVX-512 kernels: the frame about 1.5 ms faster on two threads, the shadow
+/// pass 51 -> 45 ms on one) and slower in the baseline instruction set, which splits them
+/// (BM_SmallTriangles 27.7 -> 34.9 ms). Either way the same fragments and bits.
+enum class SmallTriangles { blocks, pixels };
+
+namespace detail {
+
+/// The edge functions' thresholds made half-integers: for an integer E, E > threshold exactly
+/// where E - cut > 0, which is never 0 and at least 1/2 away from it (exact in doubles: |E| <
+/// 2^51), so that its conversion to float keeps its sign; the least of the three is positive
+/// where a sample is covered. Converted before the minimum, which then runs on floats, half as
+/// wide (the baseline instruction set splits a vector of four doubles).
+struct EdgeCuts {
+    double cut[3];  ///< threshold + 1/2, per edge
+    explicit EdgeCuts(const PrimitiveSetup& s) {
+        for (int i = 0; i < 3; ++i) cut[i] = double(s.threshold[i]) + 0.5;
+    }
+    /// The least of e_i - cut_i, as floats: negative where not covered.
+    template <class F, class D>
+    F least(const D& e0, const D& e1, const D& e2) const {
+        const F d0 = __builtin_convertvector(e0 - cut[0], F), d1 = __builtin_convertvector(e1 - cut[1], F),
+                d2 = __builtin_convertvector(e2 - cut[2], F);
+        const F d01 = d0 < d1 ? d0 : d1;
+        return d01 < d2 ? d01 : d2;
+    }
+};
+
+/// Bit i set where lane i of `v` is negative (movmskps).
+inline unsigned negative_lanes(weights_f4 v) {
+#if defined(__SSE__)
+    return unsigned(__builtin_ia32_movmskps(v));
+#else
+    unsigned bits = 0;
+    for (int i = 0; i < 4; ++i) bits |= unsigned(v[i] < 0.0f) << i;
+    return bits;
+#endif
+}
+
+/// rasterize_triangle for a small triangle (small_triangle(r)): the same quads with the same
+/// weights (the exact edge functions stepped in doubles, as there), in the same order (rows of
+/// quads top to bottom, each left to right), each quad's lanes covered where inside the
+/// triangle and inside r.
 template <class Sink>
+void small_triangle_quads(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
+    const std::int64_t step = subpixel_one;
+    const EdgeCuts cuts(s);
+    const auto quad_lanes = [&](int i) {  // edge i's change from lane 0 to each lane
+        return weights_d4{0.0, double(step * s.a[i]), double(step * s.b[i]), double(step * (s.a[i] + s.b[i]))};
+    };
+    const weights_d4 lanes0 = quad_lanes(0), lanes1 = quad_lanes(1), lanes2 = quad_lanes(2);
+    const double across0 = double(2 * step * s.a[0]), across1 = double(2 * step * s.a[1]),
+                 across2 = double(2 * step * s.a[2]);
+    const int qx0 = r.left & ~1;
+    for (int qy = r.top & ~1; qy < r.bottom; qy += 2) {
+        const std::int64_t px = pixel_centre(qx0), py = pixel_centre(qy);
+        double e0 = double(s.a[0] * px + s.b[0] * py + s.c[0]);
+        double e1 = double(s.a[1] * px + s.b[1] * py + s.c[1]);
+        double e2 = double(s.a[2] * px + s.b[2] * py + s.c[2]);
+        unsigned rows = 15u;                   // lanes 0, 1 in row qy; 2, 3 in row qy + 1
+        if (qy < r.top) rows &= ~3u;
+        if (qy + 1 >= r.bottom) rows &= ~12u;
+        for (int qx = qx0; qx < r.right; qx += 2, e0 += across0, e1 += across1, e2 += across2) {
+            unsigned keep = rows;              // lanes 0, 2 in column qx; 1, 3 in column qx + 1
+            if (qx < r.left) keep &= ~5u;
+            if (qx + 1 >= r.right) keep &= ~10u;
+            const weights_d4 w1 = lanes1 + e1, w2 = lanes2 + e2;
+            const unsigned mask = ~negative_lanes(cuts.least<weights_f4>(lanes0 + e0, w1, w2)) & keep;
+            if (mask == 0) continue;
+            QuadFragment q;
+            q.x = qx;
+            q.y = qy;
+            q.mask = mask;
+            const weights_f4 l1 = __builtin_convertvector(w1, weights_f4) * s.inv_area2;
+            const weights_f4 l2 = __builtin_convertvector(w2, weights_f4) * s.inv_area2;
+            std::memcpy(q.l1.data(), &l1, sizeof l1);
+            std::memcpy(q.l2.data(), &l2, sizeof l2);
+            sink(q);
+        }
+    }
+}
+
+template <SmallTriangles Small, class Sink>
 void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
     // A run's quads go out a row of quads at a time across the run: a large triangle reads and
     // writes its targets' rows in long sequential stretches, which the hardware prefetcher
     // follows (an 8 x 8 block touches eight rows a pitch apart for two cache lines each).
+    if (Small == SmallTriangles::pixels && small_triangle(r)) return small_triangle_quads(s, r, sink);
     const std::int64_t step = subpixel_one;
     const double across1 = double(2 * step * s.a[1]), across2 = double(2 * step * s.a[2]);
     const weights_d4 lane1 = {0.0, double(step * s.a[1]), double(step * s.b[1]), double(step * (s.a[1] + s.b[1]))};
@@ -219,12 +317,56 @@ struct RowFragment {
     std::array<float, 8> l2{};  ///< weight of vertex 2
 };
 
-/// Calls sink(const RowFragment&) for every row of an 8 x 8 block of clip that the triangle s
-/// covers (s.kind == PrimitiveKind::Triangle), in the order of rasterize's blocks.
+namespace detail {
+
+/// rasterize_rows for a small triangle (small_triangle(r)): the same row fragments with the same
+/// weights, in rows within each column of eight (the order does not matter to a depth-only
+/// draw: a triangle covers a pixel once).
 template <class Sink>
+void small_triangle_rows(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
+    const std::int64_t step = subpixel_one;
+    const EdgeCuts cuts(s);
+    const weights_d8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
+    const weights_d8 along0 = lane * double(step * s.a[0]), along1 = lane * double(step * s.a[1]),
+                     along2 = lane * double(step * s.a[2]);
+    const double down0 = double(step * s.b[0]), down1 = double(step * s.b[1]), down2 = double(step * s.b[2]);
+    for (int x = r.left & ~(block_size - 1); x < r.right; x += block_size) {
+        // The columns of r in this group of eight.
+        const unsigned columns = ((1u << std::min(8, r.right - x)) - 1u) & ~((1u << std::max(0, r.left - x)) - 1u);
+        const std::int64_t px = pixel_centre(x), py = pixel_centre(r.top);
+        double e0 = double(s.a[0] * px + s.b[0] * py + s.c[0]);
+        double e1 = double(s.a[1] * px + s.b[1] * py + s.c[1]);
+        double e2 = double(s.a[2] * px + s.b[2] * py + s.c[2]);
+        for (int y = r.top; y < r.bottom; ++y, e0 += down0, e1 += down1, e2 += down2) {
+            const weights_d8 w1 = along1 + e1, w2 = along2 + e2;
+            const weights_f8 least = cuts.least<weights_f8>(along0 + e0, w1, w2);
+            const unsigned negative = negative_lanes(__builtin_shufflevector(least, least, 0, 1, 2, 3)) |
+                                      negative_lanes(__builtin_shufflevector(least, least, 4, 5, 6, 7)) << 4;
+            const unsigned mask = ~negative & columns;
+            if (mask == 0) continue;
+            RowFragment f;
+            f.x = x;
+            f.y = y;
+            f.mask = mask;
+            const weights_f8 l1 = __builtin_convertvector(w1, weights_f8) * s.inv_area2;
+            const weights_f8 l2 = __builtin_convertvector(w2, weights_f8) * s.inv_area2;
+            std::memcpy(f.l1.data(), &l1, sizeof l1);
+            std::memcpy(f.l2.data(), &l2, sizeof l2);
+            sink(f);
+        }
+    }
+}
+
+}  // namespace detail
+
+/// Calls sink(const RowFragment&) for every row of an 8 x 8 block of clip that the triangle s
+/// covers (s.kind == PrimitiveKind::Triangle): in the order of rasterize's blocks, or for a
+/// small triangle in rows within each column of eight.
+template <SmallTriangles Small = SmallTriangles::blocks, class Sink>
 void rasterize_rows(const PrimitiveSetup& s, const Rect& clip, Sink&& sink) {
     const Rect r = intersect(s.bounds, clip);
     if (r.empty()) return;
+    if (Small == SmallTriangles::pixels && detail::small_triangle(r)) return detail::small_triangle_rows(s, r, sink);
     using d8 = detail::weights_d8;
     using f8 = detail::weights_f8;
     const std::int64_t step = subpixel_one;
@@ -287,12 +429,12 @@ void rasterize_line(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
 /// in rows of 8 x 8 blocks, each row's quads a row of quads at a time across runs of up to 16
 /// blocks; lines along their major axis.
 /// A quad straddling two 8 x 8 blocks cannot occur: blocks and quads are aligned.
-template <class Sink>
+template <SmallTriangles Small = SmallTriangles::blocks, class Sink>
 void rasterize(const PrimitiveSetup& s, const Rect& clip, Sink&& sink) {
     const Rect r = intersect(s.bounds, clip);
     if (r.empty()) return;
     switch (s.kind) {
-    case PrimitiveKind::Triangle: detail::rasterize_triangle(s, r, sink); break;
+    case PrimitiveKind::Triangle: detail::rasterize_triangle<Small>(s, r, sink); break;
     case PrimitiveKind::Line: detail::rasterize_line(s, r, sink); break;
     case PrimitiveKind::Point: detail::emit_single(s, r.left, r.top, sink); break;
     }

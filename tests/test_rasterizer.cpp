@@ -1,12 +1,16 @@
 // Triangle coverage exactly as D3D11 specifies it: 16.8 snapping, pixel centres, top-left rule.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <map>
 #include <random>
 #include <set>
+#include <tuple>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -271,6 +275,62 @@ TEST_CASE("rows of eight cover the pixels of the quads, with the quads' weights 
         }
     }
     CHECK(compared > 100000);
+}
+
+TEST_CASE("the small-triangle paths give the block paths' quads and rows, bit for bit", "[raster]") {
+    // The pixel-by-pixel paths (taken for a triangle's part of a tile up to small_triangle_pixels
+    // across) run here on large triangles, which rasterize and rasterize_rows take by 8 x 8
+    // blocks: the same quads in the same order with the same masks and weights, the same rows.
+    std::mt19937 rng(91);
+    std::uniform_real_distribution<float> coord(-20.0f, 120.0f);
+    const raster::Rect clip{0, 0, 101, 93};
+    int quads_compared = 0, rows_compared = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        // Half the trials on the pixel grid (edges through centres: the top-left rule decides).
+        const bool grid = trial % 2 == 0;
+        const auto at = [&] {
+            const float x = coord(rng), y = coord(rng);
+            return grid ? raster::ScreenVertex{std::round(x) + 0.5f, std::round(y), 0.5f, 1.0f}
+                        : raster::ScreenVertex{x, y, 0.5f, 1.0f};
+        };
+        const raster::ScreenVertex v0 = at(), v1 = at(), v2 = at();
+        const bool clockwise = raster::snapped_area2(v0, v1, v2) > 0;
+        const auto s = clockwise ? raster::setup_triangle(v0, v1, v2, clip, true)
+                                 : raster::setup_triangle(v0, v2, v1, clip, true);
+        if (!s) continue;
+        const raster::Rect r = raster::intersect(s->bounds, clip);
+        if (raster::detail::small_triangle(r)) continue;
+        std::vector<raster::QuadFragment> blocks, pixels;
+        raster::rasterize(*s, clip, [&](const raster::QuadFragment& q) { blocks.push_back(q); });
+        auto keep_pixel = [&](const raster::QuadFragment& q) { pixels.push_back(q); };
+        raster::detail::small_triangle_quads(*s, r, keep_pixel);
+        INFO("trial " << trial);
+        REQUIRE(pixels.size() == blocks.size());
+        for (std::size_t i = 0; i < blocks.size(); ++i) {
+            CHECK(pixels[i].x == blocks[i].x);
+            CHECK(pixels[i].y == blocks[i].y);
+            CHECK(pixels[i].mask == blocks[i].mask);
+            CHECK(std::memcmp(pixels[i].l1.data(), blocks[i].l1.data(), sizeof(float) * 4) == 0);
+            CHECK(std::memcmp(pixels[i].l2.data(), blocks[i].l2.data(), sizeof(float) * 4) == 0);
+        }
+        quads_compared += int(blocks.size());
+        std::map<std::pair<int, int>, std::tuple<unsigned, std::array<float, 8>, std::array<float, 8>>> block_rows;
+        raster::rasterize_rows(*s, clip, [&](const raster::RowFragment& f) { block_rows[{f.x, f.y}] = {f.mask, f.l1, f.l2}; });
+        int rows = 0;
+        auto compare_row = [&](const raster::RowFragment& f) {
+            const auto it = block_rows.find({f.x, f.y});
+            REQUIRE(it != block_rows.end());
+            CHECK(std::get<0>(it->second) == f.mask);
+            CHECK(std::memcmp(std::get<1>(it->second).data(), f.l1.data(), sizeof f.l1) == 0);
+            CHECK(std::memcmp(std::get<2>(it->second).data(), f.l2.data(), sizeof f.l2) == 0);
+            ++rows;
+        };
+        raster::detail::small_triangle_rows(*s, r, compare_row);
+        CHECK(rows == int(block_rows.size()));
+        rows_compared += rows;
+    }
+    CHECK(quads_compared > 20000);
+    CHECK(rows_compared > 5000);
 }
 
 TEST_CASE("points cover the one pixel whose centre lies in their square", "[raster]") {
