@@ -225,6 +225,16 @@ inline unsigned negative_lanes(weights_f4 v) {
 #endif
 }
 
+/// A quad's or a row's weights from the exact edge values of vertices 1 and 2 at its pixels (F:
+/// their float vector type).
+template <class F, class D, class Fragment>
+void set_weights(Fragment& f, const D& e1, const D& e2, float inv_area2) {
+    const F l1 = __builtin_convertvector(e1, F) * inv_area2;
+    const F l2 = __builtin_convertvector(e2, F) * inv_area2;
+    std::memcpy(f.l1.data(), &l1, sizeof l1);
+    std::memcpy(f.l2.data(), &l2, sizeof l2);
+}
+
 /// rasterize_triangle for a small triangle (small_triangle(r)): the same quads with the same
 /// weights (the exact edge functions stepped in doubles, as there), in the same order (rows of
 /// quads top to bottom, each left to right), each quad's lanes covered where inside the
@@ -259,10 +269,7 @@ void small_triangle_quads(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
             q.x = qx;
             q.y = qy;
             q.mask = mask;
-            const weights_f4 l1 = __builtin_convertvector(w1, weights_f4) * s.inv_area2;
-            const weights_f4 l2 = __builtin_convertvector(w2, weights_f4) * s.inv_area2;
-            std::memcpy(q.l1.data(), &l1, sizeof l1);
-            std::memcpy(q.l2.data(), &l2, sizeof l2);
+            set_weights<weights_f4>(q, w1, w2, s.inv_area2);
             sink(q);
         }
     }
@@ -294,10 +301,7 @@ void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
                 q.x = x;
                 q.y = by + qy;
                 q.mask = qmask;
-                const weights_f4 l1 = __builtin_convertvector(lane1 + e1, weights_f4) * s.inv_area2;
-                const weights_f4 l2 = __builtin_convertvector(lane2 + e2, weights_f4) * s.inv_area2;
-                std::memcpy(q.l1.data(), &l1, sizeof l1);
-                std::memcpy(q.l2.data(), &l2, sizeof l2);
+                set_weights<weights_f4>(q, lane1 + e1, lane2 + e2, s.inv_area2);
                 sink(q);
             }
         }
@@ -348,10 +352,7 @@ void small_triangle_rows(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
             f.x = x;
             f.y = y;
             f.mask = mask;
-            const weights_f8 l1 = __builtin_convertvector(w1, weights_f8) * s.inv_area2;
-            const weights_f8 l2 = __builtin_convertvector(w2, weights_f8) * s.inv_area2;
-            std::memcpy(f.l1.data(), &l1, sizeof l1);
-            std::memcpy(f.l2.data(), &l2, sizeof l2);
+            set_weights<weights_f8>(f, w1, w2, s.inv_area2);
             sink(f);
         }
     }
@@ -389,10 +390,7 @@ void rasterize_rows(const PrimitiveSetup& s, const Rect& clip, Sink&& sink) {
                 f.x = bx;
                 f.y = by + y;
                 f.mask = mask;
-                const f8 l1 = __builtin_convertvector(along1 + e1, f8) * s.inv_area2;
-                const f8 l2 = __builtin_convertvector(along2 + e2, f8) * s.inv_area2;
-                std::memcpy(f.l1.data(), &l1, sizeof l1);
-                std::memcpy(f.l2.data(), &l2, sizeof l2);
+                detail::set_weights<f8>(f, along1 + e1, along2 + e2, s.inv_area2);
                 sink(f);
             }
         }
