@@ -71,7 +71,7 @@ inline constexpr std::size_t patches_per_chunk = 16;
 /// What one thread reuses from chunk to chunk and draw to draw.
 struct FrontEndScratch {
     raster::ClipBuffer clip;          ///< the clipper's polygons
-    TessellatorOutput tessellated;    ///< one patch's domain points and primitives
+    TessellatorOutput tessellated;    ///< one patch's domain points and primitives, when not a stored pattern
     std::vector<std::byte> domain_out;  ///< one patch's domain-stage outputs
     std::vector<std::byte> emitted;     ///< one primitive's geometry-stage outputs
     std::vector<std::byte> prepared;    ///< one patch's domain points prepared (PreparedVertex)
@@ -252,11 +252,13 @@ void run_domain_stage(LaneWidth width, const Shader& shader,
 /// Primitives [first, last) of the assembly, whose vertices the vertex stage shaded into
 /// `shaded`: tessellated (hull, patch constants, tessellator, domain) where the shader has those
 /// stages, through its geometry stage where it has one, then clipped and set up into `chunk`.
-/// `Last` is the output type of the last stage before the rasterizer.
+/// `Last` is the output type of the last stage before the rasterizer. `patterns`: the
+/// tessellator's patterns, shared by the threads.
 template <class Shader, class VOut, class Last>
 void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shaded, const Assembly& assembly,
                          std::size_t first, std::size_t last, const raster::Viewport& viewport,
-                         const raster::GuardBand& band, FrontEndScratch& scratch, FrontEndChunk& chunk) {
+                         const raster::GuardBand& band, TessellationCache& patterns, FrontEndScratch& scratch,
+                         FrontEndChunk& chunk) {
     constexpr int stride = int(sizeof(Last) / sizeof(float));
     const std::size_t per = std::size_t(assembly.vertices_per_primitive);
     const std::string_view name = shader_name<Shader>();
@@ -309,17 +311,18 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
             const std::span<const float> edges(constants.edges);
             std::span<const float> inside;
             if constexpr (requires { constants.inside; }) inside = std::span<const float>(constants.inside);
-            tessellate(Shader::tessellation_domain, Shader::partitioning, Shader::output_topology, edges, inside,
-                       scratch.tessellated);
-            if (scratch.tessellated.culled) {
+            const TessellatorOutput& tessellated = patterns.tessellate(
+                Shader::tessellation_domain, Shader::partitioning, Shader::output_topology, edges, inside,
+                scratch.tessellated);
+            if (tessellated.culled) {
                 ++chunk.patches_culled;
                 continue;
             }
-            const auto& points = scratch.tessellated.points;
+            const auto& points = tessellated.points;
             DOut* domain_out = scratch_array<DOut>(scratch.domain_out, points.size());
             run_domain_stage<Shader, VOut>(lanes, shader, constants, out, std::span<const glm::vec3>(points), domain_out);
             chunk.domain_points += points.size();
-            const auto& indices = scratch.tessellated.indices;
+            const auto& indices = tessellated.indices;
             const int k = int(indices_per_primitive(Shader::output_topology));
             if constexpr (!HasGeometryStage<Shader> && std::is_same_v<DOut, Last>) {
                 if (k == 3) {

@@ -70,6 +70,8 @@ void Renderer::clear(raster::Surface& target, const glm::vec4& value) {
 void Renderer::prepare_chunks(std::size_t count, int attribute_count, const raster::Rect& clip,
                               const raster::RasterizerState& state) {
     if (chunks_.size() < count) chunks_.resize(count);
+    // Full (a hull stage whose factors seldom repeat): room for the next draw's patterns.
+    if (patterns_.size() == patterns_.capacity()) patterns_.clear();
     for (std::size_t c = 0; c < count; ++c) {
         FrontEndChunk& chunk = chunks_[c];
         chunk.primitives.reset(attribute_count, clip, state);

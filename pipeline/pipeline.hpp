@@ -153,6 +153,7 @@ private:
     std::vector<std::byte> shaded_;
     std::vector<FrontEndChunk> chunks_;
     std::vector<Worker> workers_;
+    TessellationCache patterns_;  ///< the tessellator's patterns, kept from draw to draw
     raster::SetupBuffer primitives_;  ///< a screen-space draw's set-up primitives
     std::vector<const raster::SetupBuffer*> setup_parts_;  ///< what the draw bins: chunks_' or primitives_
     raster::TileBins bins_;
@@ -211,7 +212,7 @@ DrawStats Renderer::draw_checked(const Shader& shader, std::span<const Vertex> v
         const std::size_t first = c * chunk_size;
         run_front_end_chunk<Shader, VOut, Last>(lanes_, shader, shaded, assembly_, first,
                                                 std::min(count, first + chunk_size), state.viewport, band,
-                                                workers_[std::size_t(worker)].front_end, chunks_[c]);
+                                                patterns_, workers_[std::size_t(worker)].front_end, chunks_[c]);
     });
     merge_chunks(chunk_count, stats);
 

@@ -333,13 +333,24 @@ struct ProcessedIsoline {
 constexpr int U = 0;
 constexpr int V = 1;
 
-ProcessedQuad process_quad(Partitioning partitioning, std::array<float, 4> outside,
-                           std::array<float, 2> inside) {
-    ProcessedQuad pf;
+// A patch's factors as the tessellator uses them: clamped to the partitioning's range and, for
+// integer partitioning, rounded up. They and the partitioning decide the whole pattern (the
+// tessellation cache's key).
+template <std::size_t Outside, std::size_t Inside>
+struct RoundedFactors {
+    bool culled = false;
+    std::array<float, Outside> outside{};
+    std::array<float, Inside> inside{};
+};
+using RoundedQuad = RoundedFactors<4, 2>;
+using RoundedTri = RoundedFactors<3, 1>;
+
+RoundedQuad round_quad(Partitioning partitioning, std::array<float, 4> outside, std::array<float, 2> inside) {
+    RoundedQuad r;
     for (float f : outside) {
         if (!(f > 0)) {  // NaN culls too
-            pf.culled = true;
-            return pf;
+            r.culled = true;
+            return r;
         }
     }
     const bool integer = hw_integer(partitioning);
@@ -361,7 +372,18 @@ ProcessedQuad process_quad(Partitioning partitioning, std::array<float, 4> outsi
         f = clamp_factor(f, bounds.lower, bounds.upper);  // NaN -> lower
         if (integer) f = std::ceil(f);
     }
+    r.outside = outside;
+    r.inside = inside;
+    return r;
+}
 
+ProcessedQuad process_quad(Partitioning partitioning, const RoundedQuad& rounded) {
+    ProcessedQuad pf;
+    pf.culled = rounded.culled;
+    if (pf.culled) return pf;
+    const bool integer = hw_integer(partitioning);
+    const std::array<float, 4>& outside = rounded.outside;
+    const std::array<float, 2>& inside = rounded.inside;
     if (integer) {
         for (int e = 0; e < 4; ++e) pf.outside_parity[e] = integer_parity(outside[e]);
         for (int a = 0; a < 2; ++a) pf.inside_parity[a] = integer_inside_parity(inside[a]);
@@ -404,12 +426,12 @@ ProcessedQuad process_quad(Partitioning partitioning, std::array<float, 4> outsi
     return pf;
 }
 
-ProcessedTri process_tri(Partitioning partitioning, std::array<float, 3> outside, float inside) {
-    ProcessedTri pf;
+RoundedTri round_tri(Partitioning partitioning, std::array<float, 3> outside, float inside) {
+    RoundedTri r;
     for (float f : outside) {
         if (!(f > 0)) {
-            pf.culled = true;
-            return pf;
+            r.culled = true;
+            return r;
         }
     }
     const bool integer = hw_integer(partitioning);
@@ -427,7 +449,18 @@ ProcessedTri process_tri(Partitioning partitioning, std::array<float, 3> outside
     }
     inside = clamp_factor(inside, bounds.lower, bounds.upper);
     if (integer) inside = std::ceil(inside);
+    r.outside = outside;
+    r.inside[0] = inside;
+    return r;
+}
 
+ProcessedTri process_tri(Partitioning partitioning, const RoundedTri& rounded) {
+    ProcessedTri pf;
+    pf.culled = rounded.culled;
+    if (pf.culled) return pf;
+    const bool integer = hw_integer(partitioning);
+    const std::array<float, 3>& outside = rounded.outside;
+    const float inside = rounded.inside[0];
     if (integer) {
         for (int e = 0; e < 3; ++e) pf.outside_parity[e] = integer_parity(outside[e]);
         pf.inside_parity = integer_inside_parity(inside);
@@ -1122,15 +1155,15 @@ void tessellate(Domain domain, Partitioning partitioning, OutputTopology topolog
     PatchBuilder builder(domain, topology, out);
     switch (domain) {
         case Domain::Quad: {
-            const ProcessedQuad pf = process_quad(partitioning, {outer[0], outer[1], outer[2], outer[3]},
-                                                  {inner[0], inner[1]});
+            const ProcessedQuad pf = process_quad(
+                partitioning, round_quad(partitioning, {outer[0], outer[1], outer[2], outer[3]}, {inner[0], inner[1]}));
             out.culled = pf.culled;
             if (!pf.culled) builder.quad(pf);
             break;
         }
         case Domain::Tri: {
             const ProcessedTri pf =
-                process_tri(partitioning, {outer[0], outer[1], outer[2]}, inner[0]);
+                process_tri(partitioning, round_tri(partitioning, {outer[0], outer[1], outer[2]}, inner[0]));
             out.culled = pf.culled;
             if (!pf.culled) builder.tri(pf);
             break;
@@ -1149,6 +1182,98 @@ TessellatorOutput tessellate(Domain domain, Partitioning partitioning, OutputTop
     TessellatorOutput out;
     tessellate(domain, partitioning, topology, outer, inner, out);
     return out;
+}
+
+namespace {
+
+std::uint32_t bits_of(float f) { return std::bit_cast<std::uint32_t>(f); }
+
+// The pattern's key: the factors as round_quad and round_tri leave them (an isoline's as given:
+// exact, if less often shared).
+TessellationCache::Key pattern_key(Domain domain, Partitioning partitioning, OutputTopology topology,
+                                   std::span<const float> outer, std::span<const float> inner) {
+    TessellationCache::Key key;
+    key.domain = std::uint8_t(domain);
+    key.partitioning = std::uint8_t(partitioning);
+    key.topology = std::uint8_t(topology);
+    const auto take = [&key](const auto& rounded) {
+        key.culled = rounded.culled;
+        if (rounded.culled) return;
+        std::size_t k = 0;
+        for (float f : rounded.outside) key.factors[k++] = bits_of(f);
+        for (float f : rounded.inside) key.factors[k++] = bits_of(f);
+    };
+    switch (domain) {
+        case Domain::Quad:
+            take(round_quad(partitioning, {outer[0], outer[1], outer[2], outer[3]}, {inner[0], inner[1]}));
+            break;
+        case Domain::Tri: take(round_tri(partitioning, {outer[0], outer[1], outer[2]}, inner[0])); break;
+        case Domain::Isoline:
+            key.factors[0] = bits_of(outer[0]);
+            key.factors[1] = bits_of(outer[1]);
+            break;
+    }
+    return key;
+}
+
+std::size_t hash_of(const TessellationCache::Key& key) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull ^ (std::uint64_t(key.domain) | std::uint64_t(key.partitioning) << 8 |
+                                               std::uint64_t(key.topology) << 16 | std::uint64_t(key.culled) << 24);
+    for (std::uint32_t f : key.factors) h = (h ^ f) * 0x100000001b3ull;
+    return std::size_t(h ^ (h >> 29));
+}
+
+}  // namespace
+
+TessellationCache::TessellationCache(std::size_t capacity)
+    : capacity_(capacity), entries_(std::make_unique<Entry[]>(capacity)),
+      slot_mask_(std::bit_ceil(2 * capacity + 1) - 1), slots_(std::make_unique<std::atomic<std::int32_t>[]>(slot_mask_ + 1)) {
+    if (capacity > (std::size_t(1) << 30)) throw std::invalid_argument("TessellationCache: capacity too large");
+    for (std::size_t i = 0; i <= slot_mask_; ++i) slots_[i].store(-1, std::memory_order_relaxed);
+}
+
+const TessellatorOutput* TessellationCache::find(const Key& key, std::size_t hash) const {
+    // Fewer than half the slots are ever filled, so a probe always meets an empty one.
+    for (std::size_t i = hash & slot_mask_;; i = (i + 1) & slot_mask_) {
+        const std::int32_t index = slots_[i].load(std::memory_order_acquire);
+        if (index < 0) return nullptr;
+        const Entry& entry = entries_[std::size_t(index)];
+        if (entry.key == key) return &entry.output;
+    }
+}
+
+const TessellatorOutput& TessellationCache::tessellate(Domain domain, Partitioning partitioning,
+                                                       OutputTopology topology, std::span<const float> outer,
+                                                       std::span<const float> inner, TessellatorOutput& scratch) {
+    validate(domain, partitioning, topology, outer, inner);
+    const Key key = pattern_key(domain, partitioning, topology, outer, inner);
+    const std::size_t hash = hash_of(key);
+    if (const TessellatorOutput* stored = find(key, hash)) return *stored;
+    pipeline::tessellate(domain, partitioning, topology, outer, inner, scratch);
+    std::lock_guard lock(mutex_);
+    if (const TessellatorOutput* stored = find(key, hash)) return *stored;  // another thread's, meanwhile
+    if (used_ == capacity_) return scratch;
+    Entry& entry = entries_[used_];
+    entry.key = key;
+    entry.output.points.assign(scratch.points.begin(), scratch.points.end());
+    entry.output.indices.assign(scratch.indices.begin(), scratch.indices.end());
+    entry.output.culled = scratch.culled;
+    std::size_t i = hash & slot_mask_;
+    while (slots_[i].load(std::memory_order_relaxed) >= 0) i = (i + 1) & slot_mask_;
+    slots_[i].store(std::int32_t(used_), std::memory_order_release);  // published whole
+    ++used_;
+    return entry.output;
+}
+
+std::size_t TessellationCache::size() const {
+    std::lock_guard lock(mutex_);
+    return used_;
+}
+
+void TessellationCache::clear() {
+    std::lock_guard lock(mutex_);
+    for (std::size_t i = 0; i <= slot_mask_; ++i) slots_[i].store(-1, std::memory_order_relaxed);
+    used_ = 0;
 }
 
 std::string_view to_string(Domain domain) {

@@ -32,8 +32,12 @@
 //   wrong number of factors, throws std::invalid_argument before any work.
 #pragma once
 
+#include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -89,6 +93,52 @@ void tessellate(Domain domain, Partitioning partitioning, OutputTopology topolog
 /// Convenience form that returns a fresh output.
 TessellatorOutput tessellate(Domain domain, Partitioning partitioning, OutputTopology topology,
                              std::span<const float> outer, std::span<const float> inner);
+
+/// tessellate() with the patterns it made remembered, for draws whose patches share factors (a
+/// hull stage that picks from a few factors, or integer partitioning, which rounds them up to
+/// whole numbers: the terrain's patches make at most 32 patterns between them). A pattern is
+/// keyed by what decides it: the domain, the partitioning, the topology and the factors as the
+/// tessellator clamps and rounds them. Several threads may call tessellate() at once; a pattern
+/// once stored is never changed until clear().
+class TessellationCache {
+public:
+    /// Keeps at most `capacity` patterns (0 keeps none: every call tessellates).
+    explicit TessellationCache(std::size_t capacity = 256);
+
+    /// tessellate()'s output for these arguments, the same points, indices and culled flag bit
+    /// for bit: a stored pattern, or one made now (stored while there is room, else left in
+    /// `scratch`, whose capacity is reused). Throws as tessellate() does.
+    const TessellatorOutput& tessellate(Domain domain, Partitioning partitioning, OutputTopology topology,
+                                        std::span<const float> outer, std::span<const float> inner,
+                                        TessellatorOutput& scratch);
+
+    std::size_t size() const;                             ///< patterns stored
+    std::size_t capacity() const { return capacity_; }  ///< patterns it can store
+    /// Forgets every pattern, keeping their memory for the next ones. Not while another thread
+    /// is in tessellate().
+    void clear();
+
+    /// What decides a pattern (public for the implementation's helpers).
+    struct Key {
+        std::uint8_t domain = 0, partitioning = 0, topology = 0, culled = 0;
+        std::array<std::uint32_t, 6> factors{};  ///< the rounded factors' bits, outer then inner
+        bool operator==(const Key&) const = default;
+    };
+
+private:
+    struct Entry {
+        Key key;
+        TessellatorOutput output;
+    };
+    const TessellatorOutput* find(const Key& key, std::size_t hash) const;
+
+    std::size_t capacity_;
+    std::unique_ptr<Entry[]> entries_;  ///< the first used_ are stored, each written before it is published
+    std::size_t slot_mask_;             ///< slots_ has slot_mask_ + 1 entries, a power of two
+    std::unique_ptr<std::atomic<std::int32_t>[]> slots_;  ///< open addressing: an entry's index, or -1
+    mutable std::mutex mutex_;                           ///< held while storing
+    std::size_t used_ = 0;
+};
 
 /// HLSL spellings: "quad" "tri" "isoline"; "integer" "pow2" "fractional_odd"
 /// "fractional_even"; "point" "line" "triangle_cw" "triangle_ccw".

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -21,6 +22,7 @@
 #include <limits>
 #include <set>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -808,6 +810,146 @@ TEST_CASE("tessellator: reusing the output allocates nothing in a steady state",
     CHECK(out.points.capacity() == point_capacity);
     CHECK(out.indices.capacity() == index_capacity);
     CHECK(out.points.size() == 17 * 17);
+}
+
+namespace {
+
+// The same points (bit for bit), indices and culled flag.
+bool same_output(const TessellatorOutput& a, const TessellatorOutput& b) {
+    return a.culled == b.culled && a.indices == b.indices && a.points.size() == b.points.size() &&
+           std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(glm::vec3)) == 0;
+}
+
+struct FactorSet {
+    Domain domain;
+    Partitioning partitioning;
+    OutputTopology topology;
+    std::vector<float> outer, inner;
+};
+
+// Factors of every domain, partitioning and topology: random in [0.5, 70] (past both ends of
+// every range), a few whole numbers, and 0 and NaN, which cull.
+std::vector<FactorSet> factor_sets(int count, std::uint32_t seed) {
+    std::uint32_t state = seed;
+    const auto next = [&state] {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        return state;
+    };
+    const auto factor = [&]() -> float {
+        const std::uint32_t r = next() % 64;
+        if (r == 0) return 0.0f;
+        if (r == 1) return kNaN;
+        if (r < 20) return float(1 + next() % 20);
+        return 0.5f + 69.5f * float(next() >> 8) / 16777216.0f;
+    };
+    std::vector<FactorSet> sets;
+    for (int i = 0; i < count; ++i) {
+        const Domain domain = std::array{Domain::Quad, Domain::Tri, Domain::Isoline}[next() % 3];
+        const Partitioning partitioning = all_partitionings[next() % 4];
+        OutputTopology topology = next() % 4 == 0 ? OutputTopology::Point : default_topology(domain);
+        if (topology == OutputTopology::TriangleCW && next() % 2) topology = OutputTopology::TriangleCCW;
+        FactorSet set{domain, partitioning, topology, {}, {}};
+        for (std::size_t k = 0; k < outer_factor_count(domain); ++k) set.outer.push_back(factor());
+        for (std::size_t k = 0; k < inner_factor_count(domain); ++k) set.inner.push_back(factor());
+        sets.push_back(set);
+    }
+    return sets;
+}
+
+}  // namespace
+
+TEST_CASE("tessellator: the tessellation cache gives tessellate()'s output, bit for bit", "[tessellator]") {
+    // Each set twice (stored, then found), through a cache with room for all and through one
+    // that fills after 8 patterns (the rest made in the scratch output).
+    const std::vector<FactorSet> sets = factor_sets(600, 2024u);
+    TessellationCache roomy(1024), small(8);
+    TessellatorOutput scratch;
+    int compared = 0;
+    for (int round = 0; round < 2; ++round) {
+        for (const FactorSet& f : sets) {
+            const TessellatorOutput expected = tessellate(f.domain, f.partitioning, f.topology, f.outer, f.inner);
+            for (TessellationCache* cache : {&roomy, &small}) {
+                const TessellatorOutput& got =
+                    cache->tessellate(f.domain, f.partitioning, f.topology, f.outer, f.inner, scratch);
+                INFO("domain " << to_string(f.domain) << ", " << to_string(f.partitioning) << ", "
+                               << to_string(f.topology) << ", round " << round);
+                REQUIRE(same_output(got, expected));
+                ++compared;
+            }
+        }
+    }
+    CHECK(compared == 2400);
+    CHECK(small.size() == 8);
+    // Fewer patterns than sets: culled sets share one, integer factors round up to whole ones.
+    CHECK(roomy.size() < sets.size());
+    CHECK(roomy.size() > 100);
+    roomy.clear();
+    CHECK(roomy.size() == 0);
+    const FactorSet& f = sets.front();
+    CHECK(same_output(roomy.tessellate(f.domain, f.partitioning, f.topology, f.outer, f.inner, scratch),
+                      tessellate(f.domain, f.partitioning, f.topology, f.outer, f.inner)));
+    CHECK(roomy.size() == 1);
+}
+
+TEST_CASE("tessellator: the cache keys a pattern by its rounded factors", "[tessellator]") {
+    TessellationCache cache;
+    TessellatorOutput scratch;
+    const auto quad = [&](Partitioning p, std::vector<float> outer, std::vector<float> inner) -> const TessellatorOutput& {
+        return cache.tessellate(Domain::Quad, p, OutputTopology::TriangleCW, outer, inner, scratch);
+    };
+    // Integer partitioning rounds 2.3 and 2.9 up to 3, and clamps 70 to 64: one pattern each.
+    const TessellatorOutput& three = quad(Partitioning::Integer, {2.3f, 3, 3, 3}, {3, 3});
+    CHECK(&quad(Partitioning::Integer, {2.9f, 3, 3, 3}, {2.01f, 3}) == &three);
+    CHECK(same_output(three, tessellate(Domain::Quad, Partitioning::Integer, OutputTopology::TriangleCW,
+                                        std::vector<float>{3, 3, 3, 3}, std::vector<float>{3, 3})));
+    CHECK(&quad(Partitioning::Integer, {64, 64, 64, 64}, {64, 64}) ==
+          &quad(Partitioning::Integer, {70, 1e30f, kInf, 64}, {65, 64}));
+    CHECK(cache.size() == 2);
+    // Fractional partitioning keeps the fraction, the topology and the domain are part of the key.
+    CHECK(&quad(Partitioning::FractionalEven, {2.3f, 3, 3, 3}, {3, 3}) !=
+          &quad(Partitioning::FractionalEven, {2.9f, 3, 3, 3}, {3, 3}));
+    CHECK(&cache.tessellate(Domain::Quad, Partitioning::Integer, OutputTopology::TriangleCCW,
+                            std::vector<float>{3, 3, 3, 3}, std::vector<float>{3, 3}, scratch) != &three);
+    CHECK(cache.size() == 5);
+    // Culled patches share one empty pattern, whatever their other factors.
+    const TessellatorOutput& culled = quad(Partitioning::Integer, {0, 3, 3, 3}, {3, 3});
+    CHECK(culled.culled);
+    CHECK(culled.points.empty());
+    CHECK(&quad(Partitioning::Integer, {5, kNaN, 7, 3}, {9, 3}) == &culled);
+    // A wrong factor count throws as tessellate() does, before any work.
+    CHECK_THROWS_AS(cache.tessellate(Domain::Quad, Partitioning::Integer, OutputTopology::TriangleCW,
+                                     std::vector<float>{3, 3, 3}, std::vector<float>{3, 3}, scratch),
+                    std::invalid_argument);
+    CHECK(cache.size() == 6);
+}
+
+TEST_CASE("tessellator: two threads share one tessellation cache", "[tessellator][threads]") {
+    // Both store and find the same patterns at once (ThreadSanitizer runs this case too).
+    const std::vector<FactorSet> sets = factor_sets(300, 77u);
+    std::vector<TessellatorOutput> expected;
+    for (const FactorSet& f : sets) expected.push_back(tessellate(f.domain, f.partitioning, f.topology, f.outer, f.inner));
+    TessellationCache cache(64);
+    std::atomic<int> mismatches{0};
+    const auto work = [&](bool backwards) {
+        TessellatorOutput scratch;
+        for (int round = 0; round < 3; ++round) {
+            for (std::size_t n = 0; n < sets.size(); ++n) {
+                const std::size_t i = backwards ? sets.size() - 1 - n : n;
+                const FactorSet& f = sets[i];
+                if (!same_output(cache.tessellate(f.domain, f.partitioning, f.topology, f.outer, f.inner, scratch),
+                                 expected[i])) {
+                    ++mismatches;
+                }
+            }
+        }
+    };
+    std::thread other(work, true);
+    work(false);
+    other.join();
+    CHECK(mismatches == 0);
+    CHECK(cache.size() == 64);
 }
 
 #ifdef TESSERA_BINARY
