@@ -1119,25 +1119,26 @@ std::string factor_list(std::span<const float> factors) {
 
 void validate(Domain domain, Partitioning partitioning, OutputTopology topology,
               std::span<const float> outer, std::span<const float> inner) {
-    const std::string domain_name{to_string(domain)};  // throws for an invalid enum value
+    // Per patch: the names become strings only for a message.
+    const std::string_view domain_name = to_string(domain);  // throws for an invalid enum value
     (void)to_string(partitioning);
-    const std::string topology_name{to_string(topology)};
+    const std::string_view topology_name = to_string(topology);
     if (outer.size() != outer_factor_count(domain)) {
-        throw std::invalid_argument("tessellate: the " + domain_name + " domain takes " +
+        throw std::invalid_argument("tessellate: the " + std::string(domain_name) + " domain takes " +
                                     std::to_string(outer_factor_count(domain)) +
                                     " outer factors, got " + std::to_string(outer.size()) + " " +
                                     factor_list(outer));
     }
     if (inner.size() != inner_factor_count(domain)) {
-        throw std::invalid_argument("tessellate: the " + domain_name + " domain takes " +
+        throw std::invalid_argument("tessellate: the " + std::string(domain_name) + " domain takes " +
                                     std::to_string(inner_factor_count(domain)) +
                                     " inner factors, got " + std::to_string(inner.size()) + " " +
                                     factor_list(inner));
     }
     if (!topology_valid_for_domain(domain, topology)) {
         throw std::invalid_argument(
-            "tessellate: output topology '" + topology_name + "' is not valid for the " +
-            domain_name + " domain (D3D11 allows " +
+            "tessellate: output topology '" + std::string(topology_name) + "' is not valid for the " +
+            std::string(domain_name) + " domain (D3D11 allows " +
             (domain == Domain::Isoline ? "point or line" : "point, triangle_cw or triangle_ccw") +
             ")");
     }
