@@ -18,6 +18,7 @@
 #include <string_view>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 #include <typeinfo>
 
 #include <optional>
@@ -269,6 +270,21 @@ private:
     std::uint32_t primitive_id_;
 };
 
+namespace detail {
+template <int Bit, int N, int... I>
+Lanes<N> quad_difference(const Lanes<N>& v, std::integer_sequence<int, I...>) {
+    return Lanes<N>(__builtin_shufflevector(v.v, v.v, (I | Bit)...) - __builtin_shufflevector(v.v, v.v, (I & ~Bit)...));
+}
+/// Lane i's value at lane i | Bit minus its value at lane i & ~Bit, every lane: the fine
+/// derivative across 2 x 2 quads of lanes (Bit 1: ddx within a row, 2: ddy within a column),
+/// two shuffles and a subtraction.
+template <int Bit, int N>
+Lanes<N> quad_difference(const Lanes<N>& v) {
+    static_assert(Bit == 1 || Bit == 2);
+    return quad_difference<Bit>(v, std::make_integer_sequence<int, N>{});
+}
+}  // namespace detail
+
 /// The pixel context of N lanes: quads of 4 lanes (lane 4q + 0 .. 3 is quad q's top-left,
 /// top-right, bottom-left, bottom-right), each quad of its own primitive (quads of several
 /// primitives of a draw share a call). ddx and ddy are the one-lane context's, for every lane at
@@ -301,25 +317,23 @@ public:
     /// ddx_fine of an input member in every lane: its quad row's right lane minus its left lane.
     template <class M>
     M ddx(M T<Lanes<N>>::*member) const {
-        return across(in_.*member, [](int i) { return i | 1; }, [](int i) { return i & ~1; });
+        return across<1>(in_.*member);
     }
     /// ddy_fine of an input member in every lane: its quad column's bottom lane minus its top lane.
     template <class M>
     M ddy(M T<Lanes<N>>::*member) const {
-        return across(in_.*member, [](int i) { return i | 2; }, [](int i) { return i & ~2; });
+        return across<2>(in_.*member);
     }
 
 private:
-    template <class A, class B>
-    static Lanes<N> across(const Lanes<N>& v, A a, B b) {
-        Lanes<N> r;
-        for (int i = 0; i < N; ++i) r[i] = v[a(i)] - v[b(i)];
-        return r;
+    template <int Bit>
+    static Lanes<N> across(const Lanes<N>& v) {
+        return detail::quad_difference<Bit>(v);
     }
-    template <int K, class A, class B>
-    static LaneVec<K, Lanes<N>> across(const LaneVec<K, Lanes<N>>& v, A a, B b) {
+    template <int Bit, int K>
+    static LaneVec<K, Lanes<N>> across(const LaneVec<K, Lanes<N>>& v) {
         LaneVec<K, Lanes<N>> r;
-        for (int k = 0; k < K; ++k) r[k] = across(v[k], a, b);
+        for (int k = 0; k < K; ++k) r[k] = detail::quad_difference<Bit>(v[k]);
         return r;
     }
 
