@@ -120,9 +120,12 @@ public:
 
     /// What decides a pattern (public for the implementation's helpers).
     struct Key {
-        std::uint8_t domain = 0, partitioning = 0, topology = 0, culled = 0;
+        std::uint8_t domain = 0;                 ///< the Domain's value
+        std::uint8_t partitioning = 0;           ///< the Partitioning's value
+        std::uint8_t topology = 0;               ///< the OutputTopology's value
+        std::uint8_t culled = 0;                 ///< 1 where an outer factor culls (the factors are then 0)
         std::array<std::uint32_t, 6> factors{};  ///< the rounded factors' bits, outer then inner
-        bool operator==(const Key&) const = default;
+        bool operator==(const Key&) const = default;  ///< the same pattern
     };
 
 private:

@@ -817,7 +817,7 @@ namespace {
 // The same points (bit for bit), indices and culled flag.
 bool same_output(const TessellatorOutput& a, const TessellatorOutput& b) {
     return a.culled == b.culled && a.indices == b.indices && a.points.size() == b.points.size() &&
-           std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(glm::vec3)) == 0;
+           (a.points.empty() || std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(glm::vec3)) == 0);
 }
 
 struct FactorSet {
