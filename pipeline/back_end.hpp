@@ -433,25 +433,127 @@ concept HasLanePixelStage =
         { s.pixel(in) } -> LaneColour<N>;
     });
 
-/// shade_tile with the pixel stage on N lanes: the covered quads of the tile's primitives are
-/// gathered N / 4 at a time, across primitives (a tessellated surface's triangles cover a few
-/// quads each, and a call per triangle would leave most lanes idle), interpolated for all N
-/// lanes at once, each quad with its own primitive's planes, shaded in one call, and written
-/// (store_lanes to an opaque target, else merge_pixel lane by lane). A quad at the place of one
-/// already waiting flushes the batch first, so no pixel is twice in a call and the writes keep
-/// submission order.
-/// The same bits as shade_tile: every lane computes what the one-lane path computes, in the same
-/// order.
+namespace detail {
+
+/// Shades the waiting quads of `batch` in one N-lane call of the pixel stage and writes them
+/// (store_lanes to an opaque target, else merge_pixel lane by lane), then empties the batch.
+/// Returns the pixels shaded: the covered lanes.
 template <class Shader, class PixelIn, int N>
-    requires HasLanePixelStage<Shader, PixelIn, N>
-std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state, const RenderTargets& targets,
-                               std::span<const raster::BinnedPrimitive> primitives,
-                               const raster::Rect& rect) {
+inline unsigned shade_batch(const Shader& shader, const PipelineState& state, const RenderTargets& targets,
+                            const TileDepth& depth, QuadBatch<N>& batch) {
     using F = Lanes<N>;
     using Wide = WidePixelIn<PixelIn, N>;
     constexpr int stride = int(sizeof(PixelIn) / sizeof(float));
     constexpr int quads = N / 4;
-    constexpr bool may_discard = !std::is_same_v<typename detail::pixel_result<Shader, Wide>::type, LaneVec<4, F>>;
+    constexpr bool may_discard = !std::is_same_v<typename pixel_result<Shader, Wide>::type, LaneVec<4, F>>;
+    const unsigned mask = batch.mask;
+    Wide in;
+    F* const across = std::launder(reinterpret_cast<F*>(&in));
+    interpolate_batch<N>(batch, stride, across);
+    unsigned front_faces = 0;
+    std::uint32_t ids[quads];
+    for (int q = 0; q < quads; ++q) {
+        front_faces |= unsigned(batch.from[q]->setup->front_face) << q;
+        ids[q] = batch.from[q]->setup->primitive_id;
+    }
+    const ScopedLiveLanes live(mask);  // sampling skips the lanes not covered
+    const auto result = [&] {
+        if constexpr (requires(const PixelContext<Wide>& c) { shader.pixel(in, c); }) {
+            return shader.pixel(in, PixelContext<Wide>(in, front_faces, ids));
+        } else {
+            return shader.pixel(in);
+        }
+    }();
+    unsigned keep = mask;
+    const LaneVec<4, F>* colour = nullptr;
+    if constexpr (may_discard) {
+        colour = &result.value;
+        keep &= result.kept.bits();
+        // The late depth test of what is kept, quad by quad (they do not overlap).
+        if (depth) {
+            unsigned passed = 0;
+            for (int q = 0; q < batch.count; ++q) {
+                Lanes<4> z;
+                std::memcpy(&z, reinterpret_cast<const float*>(&across[2]) + 4 * q, sizeof z);
+                passed |= depth.test_quad(batch.qx[q], batch.qy[q], z, (keep >> (4 * q)) & 15u) << (4 * q);
+            }
+            keep = passed;
+        }
+    } else {
+        colour = &result;
+    }
+    const raster::TargetBlend& blend = state.blend.target(0);
+    raster::Surface* target = targets.color[0];  // one colour: SV_Target0
+    if (target && !blend.enable && blend.write_mask == raster::WriteAll) {
+        store_lanes<N>(*target, batch.qx, batch.qy, keep, *colour);
+    } else if (target) {
+        for (unsigned m = keep; m; m &= m - 1) {
+            const int i = __builtin_ctz(m);
+            raster::merge_pixel(*target, batch.qx[i >> 2] + (i & 1), batch.qy[i >> 2] + ((i >> 1) & 1), blend,
+                                lane(*colour, i), state.blend.factor);
+        }
+    }
+    batch.count = 0;
+    batch.mask = 0;
+    batch.mixed = false;
+    return unsigned(__builtin_popcount(mask));
+}
+
+// shade_batch compiled once per kernel and called, not inlined: the rasterizer calls its quad
+// callback from several loops (blocks, partial blocks, small triangles), and a pixel stage
+// inlined into each would be as many copies of the shader and its samplers (a 420 KB kernel for
+// the terrain, six copies), which the instruction cache then holds in turn.
+
+/// shade_batch in the baseline instruction set.
+struct ShadeBatchPortable {
+    /// shade_batch, not inlined.
+    template <class Shader, class PixelIn, int N>
+    [[gnu::flatten]] [[gnu::noinline]] static unsigned run(const Shader& shader, const PipelineState& state,
+                                                           const RenderTargets& targets, const TileDepth& depth,
+                                                           QuadBatch<N>& batch) {
+        return shade_batch<Shader, PixelIn, N>(shader, state, targets, depth, batch);
+    }
+};
+/// shade_batch for AVX2.
+struct ShadeBatchAvx2 {
+    /// shade_batch, not inlined.
+    template <class Shader, class PixelIn, int N>
+    [[gnu::target(TESSERA_LANES8_TARGET)]] [[gnu::flatten]] [[gnu::noinline]] static unsigned run(
+        const Shader& shader, const PipelineState& state, const RenderTargets& targets, const TileDepth& depth,
+        QuadBatch<N>& batch) {
+        return shade_batch<Shader, PixelIn, N>(shader, state, targets, depth, batch);
+    }
+};
+/// shade_batch for AVX-512.
+struct ShadeBatchAvx512 {
+    /// shade_batch, not inlined.
+    template <class Shader, class PixelIn, int N>
+    [[gnu::target(TESSERA_LANES16_TARGET)]] [[gnu::flatten]] [[gnu::noinline]] static unsigned run(
+        const Shader& shader, const PipelineState& state, const RenderTargets& targets, const TileDepth& depth,
+        QuadBatch<N>& batch) {
+        return shade_batch<Shader, PixelIn, N>(shader, state, targets, depth, batch);
+    }
+};
+
+}  // namespace detail
+
+/// shade_tile with the pixel stage on N lanes: the covered quads of the tile's primitives are
+/// gathered N / 4 at a time, across primitives (a tessellated surface's triangles cover a few
+/// quads each, and a call per triangle would leave most lanes idle), interpolated for all N
+/// lanes at once, each quad with its own primitive's planes, shaded in one call and written
+/// (detail::shade_batch, through Kernel's instruction set). A quad at the place of one already
+/// waiting flushes the batch first, so no pixel is twice in a call and the writes keep
+/// submission order.
+/// The same bits as shade_tile: every lane computes what the one-lane path computes, in the same
+/// order.
+template <class Shader, class PixelIn, int N, class Kernel = detail::ShadeBatchPortable>
+    requires HasLanePixelStage<Shader, PixelIn, N>
+std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state, const RenderTargets& targets,
+                               std::span<const raster::BinnedPrimitive> primitives,
+                               const raster::Rect& rect) {
+    using Wide = WidePixelIn<PixelIn, N>;
+    constexpr int quads = N / 4;
+    constexpr bool may_discard = !std::is_same_v<typename detail::pixel_result<Shader, Wide>::type, LaneVec<4, Lanes<N>>>;
     const detail::TileDepth depth(state, targets);
     std::uint64_t pixels_shaded = 0;
 
@@ -460,61 +562,8 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
         if (targets.color[0]) detail::prefetch_tile(*targets.color[0], rect);
     }
     detail::QuadBatch<N> batch;  // the quads waiting to be shaded
-    int& count = batch.count;
-    unsigned& mask = batch.mask;
-    int* const qx = batch.qx;
-    int* const qy = batch.qy;
     const auto flush = [&] {
-        Wide in;
-        F* const across = std::launder(reinterpret_cast<F*>(&in));
-        detail::interpolate_batch<N>(batch, stride, across);
-        unsigned front_faces = 0;
-        std::uint32_t ids[quads];
-        for (int q = 0; q < quads; ++q) {
-            front_faces |= unsigned(batch.from[q]->setup->front_face) << q;
-            ids[q] = batch.from[q]->setup->primitive_id;
-        }
-        const ScopedLiveLanes live(mask);  // sampling skips the lanes not covered
-        const auto result = [&] {
-            if constexpr (requires(const PixelContext<Wide>& c) { shader.pixel(in, c); }) {
-                return shader.pixel(in, PixelContext<Wide>(in, front_faces, ids));
-            } else {
-                return shader.pixel(in);
-            }
-        }();
-        pixels_shaded += unsigned(__builtin_popcount(mask));
-        unsigned keep = mask;
-        const LaneVec<4, F>* colour = nullptr;
-        if constexpr (may_discard) {
-            colour = &result.value;
-            keep &= result.kept.bits();
-            // The late depth test of what is kept, quad by quad (they do not overlap).
-            if (depth) {
-                unsigned passed = 0;
-                for (int q = 0; q < count; ++q) {
-                    Lanes<4> z;
-                    std::memcpy(&z, reinterpret_cast<const float*>(&across[2]) + 4 * q, sizeof z);
-                    passed |= depth.test_quad(qx[q], qy[q], z, (keep >> (4 * q)) & 15u) << (4 * q);
-                }
-                keep = passed;
-            }
-        } else {
-            colour = &result;
-        }
-        const raster::TargetBlend& blend = state.blend.target(0);
-        raster::Surface* target = targets.color[0];  // one colour: SV_Target0
-        if (target && !blend.enable && blend.write_mask == raster::WriteAll) {
-            detail::store_lanes<N>(*target, qx, qy, keep, *colour);
-        } else if (target) {
-            for (unsigned m = keep; m; m &= m - 1) {
-                const int i = __builtin_ctz(m);
-                raster::merge_pixel(*target, qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1), blend,
-                                    lane(*colour, i), state.blend.factor);
-            }
-        }
-        count = 0;
-        mask = 0;
-        batch.mixed = false;
+        pixels_shaded += Kernel::template run<Shader, PixelIn, N>(shader, state, targets, depth, batch);
     };
     for (const raster::BinnedPrimitive& binned : primitives) {
         const float* planes = binned.planes;
@@ -529,32 +578,33 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
             if (m == 0) return;
             // A full batch goes when the next quad comes, and so does one with an earlier
             // primitive's quad at this quad's place (its writes first), filled up with
-            // uncovered copies of its first quad: one place that inlines the pixel stage here,
-            // always for a full batch (the compile time and the code are the smaller for it).
+            // uncovered copies of its first quad.
+            int& count = batch.count;
             bool overlap = false;
-            for (int k = 0; k < count; ++k) overlap = overlap || (qx[k] == q.x && qy[k] == q.y);
+            for (int k = 0; k < count; ++k) overlap = overlap || (batch.qx[k] == q.x && batch.qy[k] == q.y);
             if (overlap) {
                 batch.fill_up();
                 count = quads;
             }
             if (count == quads) flush();
-            qx[count] = q.x;
-            qy[count] = q.y;
+            batch.qx[count] = q.x;
+            batch.qy[count] = q.y;
             batch.from[count] = &binned;
             batch.mixed = batch.mixed || binned.setup != batch.from[0]->setup;
-            mask |= m << (4 * count);
+            batch.mask |= m << (4 * count);
             std::memcpy(&batch.l1[count], q.l1.data(), sizeof batch.l1[count]);
             std::memcpy(&batch.l2[count], q.l2.data(), sizeof batch.l2[count]);
             ++count;
         });
     }
-    if (count > 0) flush();
+    if (batch.count > 0) flush();
     return pixels_shaded;
 }
 
 // The lane kernels compiled for each instruction set: GCC's vector code follows the function
-// it is inlined into, and flatten inlines the whole tile (the shader's pixel stage included).
-// ThreadSanitizer builds use the portable forms (TESSERA_AVX2_CLONES' reason).
+// it is inlined into, and flatten inlines the whole tile but the batch's shading, compiled once
+// for the same instruction set (detail::ShadeBatch*). ThreadSanitizer builds use the portable
+// forms (TESSERA_AVX2_CLONES' reason).
 
 /// shade_tile_lanes with 4 lanes, in the baseline instruction set (SSE2).
 template <class Shader, class PixelIn>
@@ -570,7 +620,7 @@ template <class Shader, class PixelIn>
     const Shader& shader, const PipelineState& state, const RenderTargets& targets,
     std::span<const raster::BinnedPrimitive> primitives,
     const raster::Rect& rect) {
-    return shade_tile_lanes<Shader, PixelIn, 8>(shader, state, targets, primitives, rect);
+    return shade_tile_lanes<Shader, PixelIn, 8, detail::ShadeBatchAvx2>(shader, state, targets, primitives, rect);
 }
 /// shade_tile_lanes with 16 lanes for AVX-512.
 template <class Shader, class PixelIn>
@@ -578,7 +628,7 @@ template <class Shader, class PixelIn>
 std::uint64_t shade_tile_lanes16_avx512(const Shader& shader, const PipelineState& state, const RenderTargets& targets,
                                         std::span<const raster::BinnedPrimitive> primitives,
                                         const raster::Rect& rect) {
-    return shade_tile_lanes<Shader, PixelIn, 16>(shader, state, targets, primitives, rect);
+    return shade_tile_lanes<Shader, PixelIn, 16, detail::ShadeBatchAvx512>(shader, state, targets, primitives, rect);
 }
 
 /// The tile of a draw without a pixel stage: coverage and the depth test, four lanes a quad, as
