@@ -7,12 +7,14 @@
 // - BM_TriangleSetup: triangle setups per second, raster::SetupBuffer::add_triangle (facing,
 //   fixed-point edge functions, bounds, interpolation planes) for 100k small screen triangles
 //   carrying `attributes` floats each (0: the shadow pass; 18: the terrain's pixel input);
+// - BM_TriangleSetupBatch: the same through raster::SetupBuffer::add_triangles, eight at a time;
 // - BM_ClipAndSetup: the same triangles from clip space through pipeline::clip_and_setup
 //   (clip tests, divide by w, viewport, setup), as the front end runs it per primitive;
 // - BM_Binning: set-up primitives per second sorted into 64 x 64 tiles (raster::TileBins).
 // Release builds only.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <type_traits>
@@ -172,6 +174,40 @@ void BM_TriangleSetup(benchmark::State& st) {
     st.counters["set_up"] = double(buffer.stats().triangles);
 }
 BENCHMARK(BM_TriangleSetup)->Arg(0)->Arg(18)->ArgName("attributes")->Unit(benchmark::kMillisecond);
+
+/// BM_TriangleSetup's triangles through SetupBuffer::add_triangles, eight at a time, as the front
+/// end sets up a patch's unclipped triangles: 128 triangles a patch, whose vertices are snapped
+/// in the loop (each triangle has its own three here, where a patch's triangles share theirs).
+/// args: attributes.
+void BM_TriangleSetupBatch(benchmark::State& st) {
+    const SetupInput in(int(st.range(0)));
+    std::vector<raster::ScreenVertex> screen(std::size_t(triangle_count) * 3);
+    constexpr std::size_t per_patch = 128;
+    std::vector<std::uint32_t> indices(3 * per_patch);
+    for (int t = 0; t < triangle_count; ++t) {
+        for (int k = 0; k < 3; ++k) screen[std::size_t(t * 3 + k)] = pipeline::project(in.vertex(t, k), in.viewport);
+    }
+    for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = std::uint32_t(i);
+    std::vector<raster::SnappedVertex> snapped(indices.size());
+    raster::SetupBuffer buffer;
+    const auto run = [&] {
+        buffer.reset(in.attributes, in.target, in.state);
+        for (std::size_t first = 0; first < std::size_t(triangle_count); first += per_patch) {
+            const std::size_t count = std::min(per_patch, std::size_t(triangle_count) - first);
+            for (std::size_t i = 0; i < 3 * count; ++i) snapped[i] = raster::snap_vertex(screen[3 * first + i]);
+            buffer.add_triangles(snapped, std::span<const std::uint32_t>(indices.data(), 3 * count),
+                                 in.vertex(int(first), 0) + 4, std::size_t(in.stride), std::uint32_t(first));
+        }
+    };
+    run();  // warm-up: the buffer at its steady size
+    for (auto _ : st) {
+        run();
+        benchmark::DoNotOptimize(buffer.primitives().data());
+    }
+    st.SetItemsProcessed(std::int64_t(st.iterations()) * triangle_count);
+    st.counters["set_up"] = double(buffer.stats().triangles);
+}
+BENCHMARK(BM_TriangleSetupBatch)->Arg(0)->Arg(18)->ArgName("attributes")->Unit(benchmark::kMillisecond);
 
 /// args: attributes.
 void BM_ClipAndSetup(benchmark::State& st) {

@@ -75,6 +75,7 @@ struct FrontEndScratch {
     std::vector<std::byte> domain_out;  ///< one patch's domain-stage outputs
     std::vector<std::byte> emitted;     ///< one primitive's geometry-stage outputs
     std::vector<std::byte> prepared;    ///< one patch's domain points prepared (PreparedVertex)
+    std::vector<std::byte> snapped;     ///< the same points snapped (raster::SnappedVertex)
 };
 
 /// One chunk's output: its primitives set up, merged in chunk order after the front end.
@@ -325,12 +326,24 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
             const auto& indices = tessellated.indices;
             const int k = int(indices_per_primitive(Shader::output_topology));
             if constexpr (!HasGeometryStage<Shader> && std::is_same_v<DOut, Last>) {
-                if (k == 3) {
-                    // Each domain point clip-tested and projected once for the triangles sharing it.
+                if (k == 3 && stride >= 4 && stride <= raster::max_vertex_floats) {
+                    // Each domain point clip-tested, projected and snapped once for the triangles
+                    // sharing it; the runs of triangles no clip plane cuts set up eight at a time,
+                    // the others clipped one by one, in their order.
                     PreparedVertex* prepared = scratch_array<PreparedVertex>(scratch.prepared, points.size());
+                    auto* snapped = scratch_array<raster::SnappedVertex>(scratch.snapped, points.size());
                     for (std::size_t i = 0; i < points.size(); ++i) {
                         prepared[i] = prepare_vertex(reinterpret_cast<const float*>(&domain_out[i]), viewport, band);
+                        snapped[i] = raster::snap_vertex(prepared[i].screen);
                     }
+                    const float* const attributes = reinterpret_cast<const float*>(domain_out) + 4;
+                    std::size_t run = 0;  // the first index of the run of unclipped triangles
+                    const auto set_up_run = [&](std::size_t end) {
+                        chunk.primitives.add_triangles(
+                            std::span<const raster::SnappedVertex>(snapped, points.size()),
+                            std::span<const std::uint32_t>(indices.data() + run, end - run), attributes,
+                            std::size_t(stride), std::uint32_t(p));
+                    };
                     for (std::size_t i = 0; i + 3 <= indices.size(); i += 3) {
                         const float* corners[3];
                         const PreparedVertex* ready[3];
@@ -338,9 +351,13 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
                             corners[j] = reinterpret_cast<const float*>(&domain_out[indices[i + j]]);
                             ready[j] = &prepared[indices[i + j]];
                         }
+                        if (ready[0]->accepted && ready[1]->accepted && ready[2]->accepted) continue;
+                        set_up_run(i);
                         clip_and_setup_prepared(corners, ready, stride, std::uint32_t(p), viewport, band, scratch.clip,
                                                 chunk.primitives, chunk.counters);
+                        run = i + 3;
                     }
+                    set_up_run(indices.size() - indices.size() % 3);
                     continue;
                 }
             }

@@ -22,6 +22,11 @@ Rect clip_bounds(Rect bounds, const Rect& clip) { return intersect(bounds, clip)
 
 }  // namespace
 
+SnappedVertex snap_vertex(const ScreenVertex& v) {
+    const FixedPoint p = snap(v);
+    return {v, std::int32_t(p.x), std::int32_t(p.y)};
+}
+
 SnappedTriangle snap_triangle(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2) {
     SnappedTriangle t{{snap(v0), snap(v1), snap(v2)}, 0};
     const std::array<FixedPoint, 3>& p = t.p;

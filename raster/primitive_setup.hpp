@@ -66,6 +66,17 @@ struct SnappedTriangle {
     std::int64_t area2 = 0;         ///< (p1 - p0) x (p2 - p0)
 };
 
+/// A vertex on screen with its position snapped (snap_to_fixed): what setup reads of a vertex
+/// that several triangles share (a patch's domain points), snapped once.
+struct SnappedVertex {
+    ScreenVertex screen;   ///< as projected
+    std::int32_t x = 0;    ///< screen.x snapped, in 1/256 pixel (25 bits: fixed_point.hpp)
+    std::int32_t y = 0;    ///< screen.y snapped
+};
+
+/// Snaps a vertex (snap_to_fixed of x and y).
+SnappedVertex snap_vertex(const ScreenVertex& v);
+
 /// Snaps a triangle's vertices (snap_to_fixed) and computes its area.
 SnappedTriangle snap_triangle(const ScreenVertex& v0, const ScreenVertex& v1, const ScreenVertex& v2);
 

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "raster/fixed_point.hpp"
+
 namespace tessera::raster {
 
 void SetupBuffer::reset(int attribute_count, const Rect& clip, const RasterizerState& state) {
@@ -16,9 +18,7 @@ void SetupBuffer::reset(int attribute_count, const Rect& clip, const RasterizerS
     stats_ = {};
 }
 
-void SetupBuffer::push(PrimitiveSetup s, const ScreenVertex* v, const float* const* attributes, int count,
-                           std::uint32_t primitive_id) {
-    s.primitive_id = primitive_id;
+void SetupBuffer::add_planes(PrimitiveSetup& s, const ScreenVertex* v, const float* const* attributes, int count) {
     const std::size_t offset = planes_.size();
     s.attributes = std::uint32_t(offset);
     const ScreenVertex& v1 = v[count > 1 ? 1 : 0];
@@ -42,6 +42,12 @@ void SetupBuffer::push(PrimitiveSetup s, const ScreenVertex* v, const float* con
         if (s.affine) plane(attributes[0][k], a1[k], a2[k]);
         else plane(attributes[0][k] * v[0].inv_w, a1[k] * v1.inv_w, a2[k] * v2.inv_w);
     }
+}
+
+void SetupBuffer::push(PrimitiveSetup s, const ScreenVertex* v, const float* const* attributes, int count,
+                       std::uint32_t primitive_id) {
+    s.primitive_id = primitive_id;
+    add_planes(s, v, attributes, count);
     primitives_.push_back(s);
 }
 
@@ -72,6 +78,141 @@ void SetupBuffer::add_triangle(const ScreenVertex (&v)[3], const float* const (&
     if (auto s = setup_triangle(snapped, clip_, front)) {
         ++stats_.triangles;
         push(*s, v, attributes, 3, primitive_id);
+    }
+}
+
+namespace {
+
+typedef std::int32_t Ints8 __attribute__((vector_size(32)));
+typedef std::int64_t Longs8 __attribute__((vector_size(64)));
+typedef double Doubles8 __attribute__((vector_size(64)));
+
+/// Eight triangles' setup_triangle in vector form, lane by lane the same integers and floats.
+struct TriangleLanes {
+    Longs8 area2;              ///< twice the signed area (snap_triangle)
+    Ints8 a[3], b[3];          ///< the edge functions' coefficients (PrimitiveSetup)
+    Longs8 c[3];               ///< (PrimitiveSetup)
+    Ints8 left, top, right, bottom;  ///< the bounds, clipped
+    float inv_area2[8];        ///< 1 / |area2|
+};
+
+/// setup_triangle's arithmetic for the eight triangles of snapped corners (x[k][i], y[k][i]):
+/// 64-bit where setup_triangle's products are, the same steps otherwise.
+[[gnu::always_inline]] inline void set_up_lanes(const Ints8 (&x)[3], const Ints8 (&y)[3], const Rect& clip,
+                                                TriangleLanes& out) {
+    const auto wide = [](Ints8 v) { return __builtin_convertvector(v, Longs8); };
+    out.area2 = wide(x[1] - x[0]) * wide(y[2] - y[0]) - wide(y[1] - y[0]) * wide(x[2] - x[0]);
+    const Ints8 clockwise = __builtin_convertvector(out.area2 > 0, Ints8);  // -1 where sign is 1
+    for (int i = 0; i < 3; ++i) {
+        const int from = (i + 1) % 3, to = (i + 2) % 3;
+        const Ints8 dy = y[to] - y[from], dx = x[to] - x[from];
+        const Ints8 a = clockwise ? -dy : dy, b = clockwise ? dx : -dx;
+        out.a[i] = a;
+        out.b[i] = b;
+        out.c[i] = -(wide(a) * wide(x[from]) + wide(b) * wide(y[from]));
+    }
+    const Longs8 magnitude = out.area2 > 0 ? out.area2 : -out.area2;
+    // Exact: |area2| < 2^52. Lanes of zero area give inf, unused.
+    const Doubles8 inverse = 1.0 / __builtin_convertvector(magnitude, Doubles8);
+    for (int i = 0; i < 8; ++i) out.inv_area2[i] = float(inverse[i]);
+    // centre_range: the centres in [lo, hi] are ceil((lo - 1/2) / 1) .. floor((hi - 1/2) / 1),
+    // by arithmetic shifts (floor division by 2^subpixel_bits).
+    const auto lowest = [](const Ints8 (&v)[3]) {
+        const Ints8 m = v[0] < v[1] ? v[0] : v[1];
+        return m < v[2] ? m : v[2];
+    };
+    const auto highest = [](const Ints8 (&v)[3]) {
+        const Ints8 m = v[0] > v[1] ? v[0] : v[1];
+        return m > v[2] ? m : v[2];
+    };
+    const int half = int(subpixel_half);
+    const auto first = [&](Ints8 lo) { return -((half - lo) >> subpixel_bits); };
+    const auto end = [&](Ints8 hi) { return ((hi - half) >> subpixel_bits) + 1; };
+    const Ints8 x_first = first(lowest(x)), x_end = end(highest(x));
+    const Ints8 y_first = first(lowest(y)), y_end = end(highest(y));
+    const Ints8 left = Ints8{} + clip.left, top = Ints8{} + clip.top;
+    const Ints8 right = Ints8{} + clip.right, bottom = Ints8{} + clip.bottom;
+    out.left = x_first > left ? x_first : left;
+    out.top = y_first > top ? y_first : top;
+    out.right = x_end < right ? x_end : right;
+    out.bottom = y_end < bottom ? y_end : bottom;
+}
+
+// set_up_lanes for the baseline and for AVX-512, whose 64-bit multiplies and conversions to
+// double are one instruction for the eight lanes (AVX2 has neither).
+void set_up_lanes_portable(const Ints8 (&x)[3], const Ints8 (&y)[3], const Rect& clip, TriangleLanes& out) {
+    set_up_lanes(x, y, clip, out);
+}
+[[gnu::target("avx512f,avx512vl,avx512dq")]] void set_up_lanes_avx512(const Ints8 (&x)[3], const Ints8 (&y)[3],
+                                                                       const Rect& clip, TriangleLanes& out) {
+    set_up_lanes(x, y, clip, out);
+}
+
+}  // namespace
+
+void SetupBuffer::add_triangles(std::span<const SnappedVertex> vertices, std::span<const std::uint32_t> indices,
+                                const float* attributes, std::size_t attribute_stride, std::uint32_t primitive_id) {
+    const std::size_t triangles = indices.size() / 3;
+    const auto corner = [&](std::size_t t, int k) -> const SnappedVertex& { return vertices[indices[3 * t + std::size_t(k)]]; };
+    const auto corner_attributes = [&](std::size_t t, int k) {
+        return attributes + attribute_stride * indices[3 * t + std::size_t(k)];
+    };
+    if (state_.fill == FillMode::Wireframe) {  // lines: add_triangle's own path
+        for (std::size_t t = 0; t < triangles; ++t) {
+            const ScreenVertex v[3] = {corner(t, 0).screen, corner(t, 1).screen, corner(t, 2).screen};
+            const float* const a[3] = {corner_attributes(t, 0), corner_attributes(t, 1), corner_attributes(t, 2)};
+            add_triangle(v, a, primitive_id);
+        }
+        return;
+    }
+    TriangleLanes lanes;
+    for (std::size_t first = 0; first < triangles; first += 8) {
+        const int count = int(std::min<std::size_t>(8, triangles - first));
+        Ints8 x[3], y[3];
+        for (int i = 0; i < 8; ++i) {  // lanes past count repeat the last triangle, unused
+            const std::size_t t = first + std::size_t(i < count ? i : count - 1);
+            for (int k = 0; k < 3; ++k) {
+                x[k][i] = corner(t, k).x;
+                y[k][i] = corner(t, k).y;
+            }
+        }
+#if defined(__SANITIZE_THREAD__)  // (TESSERA_AVX2_CLONES' reason)
+        set_up_lanes_portable(x, y, clip_, lanes);
+#else
+        static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                                   __builtin_cpu_supports("avx512dq");
+        if (avx512) set_up_lanes_avx512(x, y, clip_, lanes);
+        else set_up_lanes_portable(x, y, clip_, lanes);
+#endif
+        for (int i = 0; i < count; ++i) {
+            // add_triangle's order: zero area and facing culled, then an empty bound dropped.
+            const std::int64_t area2 = lanes.area2[i];
+            const bool front = (area2 > 0) != state_.front_counter_clockwise;
+            if (area2 == 0 || (state_.cull == CullMode::Back && !front) || (state_.cull == CullMode::Front && front)) {
+                ++stats_.culled;
+                continue;
+            }
+            PrimitiveSetup s;
+            s.bounds = {lanes.left[i], lanes.top[i], lanes.right[i], lanes.bottom[i]};
+            if (s.bounds.empty()) continue;
+            for (int e = 0; e < 3; ++e) {
+                s.a[std::size_t(e)] = lanes.a[e][i];
+                s.b[std::size_t(e)] = lanes.b[e][i];
+                s.c[std::size_t(e)] = lanes.c[e][i];
+                const bool top_left = lanes.a[e][i] > 0 || (lanes.a[e][i] == 0 && lanes.b[e][i] > 0);
+                s.threshold[std::size_t(e)] = top_left ? -1 : 0;
+            }
+            s.kind = PrimitiveKind::Triangle;
+            s.front_face = front;
+            s.inv_area2 = lanes.inv_area2[i];
+            s.primitive_id = primitive_id;
+            const std::size_t t = first + std::size_t(i);
+            const ScreenVertex v[3] = {corner(t, 0).screen, corner(t, 1).screen, corner(t, 2).screen};
+            const float* const a[3] = {corner_attributes(t, 0), corner_attributes(t, 1), corner_attributes(t, 2)};
+            add_planes(s, v, a, 3);
+            primitives_.push_back(s);
+            ++stats_.triangles;
+        }
     }
 }
 

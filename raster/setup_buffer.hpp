@@ -61,6 +61,13 @@ public:
     /// edge_mask (bit e: v[e] to v[e + 1]), so that a clipped polygon's fan shows only its outline.
     void add_triangle(const ScreenVertex (&v)[3], const float* const (&attributes)[3], std::uint32_t primitive_id,
                       unsigned edge_mask = 7);
+    /// add_triangle for triangles no clip plane cuts, eight at a time: triangle t has the corners
+    /// vertices[indices[3 t + k]], k = 0, 1, 2, whose attributes are at attributes +
+    /// attribute_stride * indices[3 t + k], and the id primitive_id. Facing, area, edge functions
+    /// and bounds in vector form; the same primitives, planes, order and counts as add_triangle
+    /// one triangle at a time.
+    void add_triangles(std::span<const SnappedVertex> vertices, std::span<const std::uint32_t> indices,
+                       const float* attributes, std::size_t attribute_stride, std::uint32_t primitive_id);
     /// Sets up a line (from a line list or strip, or a wireframe edge).
     void add_line(const ScreenVertex (&v)[2], const float* const (&attributes)[2], std::uint32_t primitive_id);
     /// Sets up a point.
@@ -76,6 +83,9 @@ public:
 private:
     void push(PrimitiveSetup setup, const ScreenVertex* v, const float* const* attributes, int count,
               std::uint32_t primitive_id);
+    /// The interpolation planes of s (count vertices v with their attributes) appended, with
+    /// s.attributes and s.affine set.
+    void add_planes(PrimitiveSetup& s, const ScreenVertex* v, const float* const* attributes, int count);
 
     int attribute_count_ = 0;
     Rect clip_{};

@@ -1,14 +1,18 @@
 // raster::setup_triangle and snapped_area2: a screen-space triangle becomes 16.8 fixed-point
 // edge functions, top-left thresholds and a pixel bound; what snaps to nothing is dropped.
+// SetupBuffer::add_triangles, eight at a time, against add_triangle.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "raster/fixed_point.hpp"
 #include "raster/primitive_setup.hpp"
+#include "raster/setup_buffer.hpp"
 #include "raster_harness.hpp"
 
 using namespace tessera;
@@ -140,4 +144,90 @@ TEST_CASE("triangle setup: tiny and sliver triangles", "[setup]") {
     for (int x = 0; x < 39; ++x) CHECK(sliver.at(x, 3) == 1);
     // Its mirror below the row owns nothing: the shared row is a bottom edge there.
     CHECK(cover_screen(40, 8, std::vector<glm::vec2>{{0.5f, 3.5f}, {0.5f, 3.48f}, {39.5f, 3.5f}}).total() == 0);
+}
+
+TEST_CASE("triangle setup: add_triangles sets up what add_triangle sets up one at a time", "[setup]") {
+    // A pool of vertices shared by random triangles (repeated corners give zero area): inside the
+    // clip, past it, far out in the guard band, on pixel centres and edges, with equal and
+    // differing w; two attributes each.
+    std::uint32_t seed = 12345u;
+    const auto next = [&] {
+        seed = seed * 1664525u + 1013904223u;
+        return float(seed >> 8) / float(1u << 24);
+    };
+    std::vector<raster::SnappedVertex> pool;
+    std::vector<float> attributes;
+    for (int i = 0; i < 48; ++i) {
+        raster::ScreenVertex v;
+        const float span = i % 7 == 0 ? 60000.0f : (i % 3 == 0 ? 40.0f : 400.0f);
+        v.x = (next() - 0.3f) * span;
+        v.y = (next() - 0.3f) * span;
+        if (i % 5 == 0) {  // on a pixel centre or corner
+            v.x = std::floor(v.x) + (i % 2 ? 0.5f : 0.0f);
+            v.y = std::floor(v.y) + 0.5f;
+        }
+        v.z = next();
+        v.inv_w = i % 4 == 0 ? 1.0f : 0.1f + 2.0f * next();
+        pool.push_back(raster::snap_vertex(v));
+        attributes.push_back(next() * 10.0f);
+        attributes.push_back(next() - 0.5f);
+    }
+    CHECK(pool[0].x == raster::snap_to_fixed(pool[0].screen.x));
+    CHECK(pool[0].y == raster::snap_to_fixed(pool[0].screen.y));
+    std::vector<std::uint32_t> indices;
+    for (int t = 0; t < 603; ++t) {
+        for (int k = 0; k < 3; ++k) indices.push_back(std::uint32_t(next() * 47.99f));
+        if (t % 9 == 0) indices.back() = indices[indices.size() - 2];  // zero area
+        if (t % 13 == 0) {  // the same three corners as a plain triangle, with every w equal (affine)
+            indices[indices.size() - 3] = 0;
+            indices[indices.size() - 2] = 4;
+            indices[indices.size() - 1] = 8;
+        }
+    }
+    for (const raster::CullMode cull : {raster::CullMode::None, raster::CullMode::Back, raster::CullMode::Front}) {
+        for (const bool counter_clockwise : {false, true}) {
+            for (const raster::FillMode fill : {raster::FillMode::Solid, raster::FillMode::Wireframe}) {
+                for (const std::size_t count : {std::size_t(1), std::size_t(7), std::size_t(8), std::size_t(9), std::size_t(603)}) {
+                    raster::RasterizerState state;
+                    state.cull = cull;
+                    state.front_counter_clockwise = counter_clockwise;
+                    state.fill = fill;
+                    state.scissor_enable = count == 9;
+                    state.scissor = {3, 5, 200, 150};
+                    INFO("cull " << int(cull) << ", counter-clockwise " << counter_clockwise << ", fill " << int(fill)
+                                 << ", " << count << " triangles");
+                    const raster::Rect clip{0, 0, 256, 192};
+                    raster::SetupBuffer one, batch;
+                    one.reset(2, clip, state);
+                    batch.reset(2, clip, state);
+                    for (std::size_t t = 0; t < count; ++t) {
+                        raster::ScreenVertex v[3];
+                        const float* a[3];
+                        for (int k = 0; k < 3; ++k) {
+                            v[k] = pool[indices[3 * t + std::size_t(k)]].screen;
+                            a[k] = attributes.data() + 2 * indices[3 * t + std::size_t(k)];
+                        }
+                        one.add_triangle(v, {a[0], a[1], a[2]}, 77u);
+                    }
+                    batch.add_triangles(pool, std::span<const std::uint32_t>(indices.data(), 3 * count),
+                                        attributes.data(), 2, 77u);
+                    CHECK(one.stats().triangles == batch.stats().triangles);
+                    CHECK(one.stats().lines == batch.stats().lines);
+                    CHECK(one.stats().culled == batch.stats().culled);
+                    REQUIRE(one.primitives().size() == batch.primitives().size());
+                    if (count == 603) {
+                        CHECK(one.primitives().size() > 100);
+                        if (cull == raster::CullMode::None) CHECK(one.stats().culled > 0);  // the zero areas
+                    }
+                    for (std::size_t p = 0; p < one.primitives().size(); ++p) {
+                        INFO("primitive " << p);
+                        // No padding (PrimitiveSetup's static_assert): every field's bytes compared.
+                        CHECK(std::memcmp(&one.primitives()[p], &batch.primitives()[p], sizeof(raster::PrimitiveSetup)) == 0);
+                        CHECK(std::memcmp(one.planes(one.primitives()[p]), batch.planes(batch.primitives()[p]),
+                                          sizeof(float) * 3 * (2 + 2)) == 0);
+                    }
+                }
+            }
+        }
+    }
 }
