@@ -148,13 +148,32 @@ struct SetupInput {
     }
 };
 
-/// args: attributes.
-void BM_TriangleSetup(benchmark::State& st) {
-    const SetupInput in(int(st.range(0)));
+/// Times run(), which sets up the triangle_count triangles into `buffer`, after a warm-up run
+/// that brings the buffer to its steady size.
+template <class Run>
+void time_setup(benchmark::State& st, const raster::SetupBuffer& buffer, const Run& run) {
+    run();  // warm-up: the buffer at its steady size
+    for (auto _ : st) {
+        run();
+        benchmark::DoNotOptimize(buffer.primitives().data());
+    }
+    st.SetItemsProcessed(std::int64_t(st.iterations()) * triangle_count);
+    st.counters["set_up"] = double(buffer.stats().triangles);
+}
+
+/// The triangles projected to the screen, three vertices each.
+std::vector<raster::ScreenVertex> screen_vertices(const SetupInput& in) {
     std::vector<raster::ScreenVertex> screen(std::size_t(triangle_count) * 3);
     for (int t = 0; t < triangle_count; ++t) {
         for (int k = 0; k < 3; ++k) screen[std::size_t(t * 3 + k)] = pipeline::project(in.vertex(t, k), in.viewport);
     }
+    return screen;
+}
+
+/// args: attributes.
+void BM_TriangleSetup(benchmark::State& st) {
+    const SetupInput in(int(st.range(0)));
+    const std::vector<raster::ScreenVertex> screen = screen_vertices(in);
     raster::SetupBuffer buffer;
     const auto run = [&] {
         buffer.reset(in.attributes, in.target, in.state);
@@ -165,13 +184,7 @@ void BM_TriangleSetup(benchmark::State& st) {
             buffer.add_triangle(v, a, std::uint32_t(t));
         }
     };
-    run();  // warm-up: the buffer at its steady size
-    for (auto _ : st) {
-        run();
-        benchmark::DoNotOptimize(buffer.primitives().data());
-    }
-    st.SetItemsProcessed(std::int64_t(st.iterations()) * triangle_count);
-    st.counters["set_up"] = double(buffer.stats().triangles);
+    time_setup(st, buffer, run);
 }
 BENCHMARK(BM_TriangleSetup)->Arg(0)->Arg(18)->ArgName("attributes")->Unit(benchmark::kMillisecond);
 
@@ -181,12 +194,9 @@ BENCHMARK(BM_TriangleSetup)->Arg(0)->Arg(18)->ArgName("attributes")->Unit(benchm
 /// args: attributes.
 void BM_TriangleSetupBatch(benchmark::State& st) {
     const SetupInput in(int(st.range(0)));
-    std::vector<raster::ScreenVertex> screen(std::size_t(triangle_count) * 3);
+    const std::vector<raster::ScreenVertex> screen = screen_vertices(in);
     constexpr std::size_t per_patch = 128;
     std::vector<std::uint32_t> indices(3 * per_patch);
-    for (int t = 0; t < triangle_count; ++t) {
-        for (int k = 0; k < 3; ++k) screen[std::size_t(t * 3 + k)] = pipeline::project(in.vertex(t, k), in.viewport);
-    }
     for (std::size_t i = 0; i < indices.size(); ++i) indices[i] = std::uint32_t(i);
     std::vector<raster::SnappedVertex> snapped(indices.size());
     raster::SetupBuffer buffer;
@@ -199,13 +209,7 @@ void BM_TriangleSetupBatch(benchmark::State& st) {
                                  in.vertex(int(first), 0) + 4, std::size_t(in.stride), std::uint32_t(first));
         }
     };
-    run();  // warm-up: the buffer at its steady size
-    for (auto _ : st) {
-        run();
-        benchmark::DoNotOptimize(buffer.primitives().data());
-    }
-    st.SetItemsProcessed(std::int64_t(st.iterations()) * triangle_count);
-    st.counters["set_up"] = double(buffer.stats().triangles);
+    time_setup(st, buffer, run);
 }
 BENCHMARK(BM_TriangleSetupBatch)->Arg(0)->Arg(18)->ArgName("attributes")->Unit(benchmark::kMillisecond);
 
