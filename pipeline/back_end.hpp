@@ -12,6 +12,10 @@
 #include <span>
 #include <type_traits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "pipeline/capture.hpp"
 #include "pipeline/draw_state.hpp"
 #include "pipeline/lanes.hpp"
@@ -146,6 +150,24 @@ inline Lanes<4> eval_plane_quad(const float* planes, int plane, const raster::Qu
     return Lanes<4>(p[0]) + l1 * p[1] + l2 * p[2];
 }
 
+/// Whether store_lanes writes whole cache lines of an R32G32B32A32_FLOAT target: all N lanes
+/// kept, the N / 4 quads side by side in one row of quads (a full-screen pass, a large
+/// triangle's inside), starting on a line in both rows.
+template <int N>
+inline bool streams_rows(const raster::Surface& target, const int* qx, const int* qy, unsigned keep) {
+    constexpr unsigned all = N == 32 ? ~0u : (1u << N) - 1u;
+    if constexpr (N < 8) {
+        return false;  // a quad's row of two texels is half a line
+    } else {
+        if (keep != all) return false;
+        for (int q = 1; q < N / 4; ++q) {
+            if (qy[q] != qy[0] || qx[q] != qx[0] + 2 * q) return false;
+        }
+        const auto aligned = [](const std::byte* p) { return (reinterpret_cast<std::uintptr_t>(p) & 63u) == 0; };
+        return aligned(target.texel_address(qx[0], qy[0])) && aligned(target.texel_address(qx[0], qy[0] + 1));
+    }
+}
+
 /// Writes lanes `keep` of `colour` to `target` without blending (a blend state that is off and
 /// writes every channel), quad q's lanes at (qx[q] + (i & 1), qy[q] + (i >> 1 & 1)): the texels
 /// converted in vector form, with the bits of Surface::store. Other formats go through it.
@@ -175,6 +197,23 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
     };
     switch (target.format()) {
     case raster::Format::R32G32B32A32_FLOAT:
+#if defined(__SSE2__)
+        if (streams_rows<N>(target, qx, qy, keep)) {
+            // Whole cache lines written: stored around the caches (no line read for ownership),
+            // the rows of texels in order for the write-combining buffers.
+            std::byte* rows[2] = {target.texel_address(qx[0], qy[0]), target.texel_address(qx[0], qy[0] + 1)};
+            for (int g = 0; g < N; g += 4) {
+                Lanes<4>::Vector channel[4], texels[4];
+                for (int c = 0; c < 4; ++c) std::memcpy(&channel[c], reinterpret_cast<const float*>(&colour[c].v) + g, 16);
+                transpose4(channel, texels);  // its own inverse: texel j of quad g / 4 in lane order
+                for (int j = 0; j < 4; ++j) {
+                    float* at = reinterpret_cast<float*>(rows[j >> 1] + std::size_t(2 * (g / 4) + (j & 1)) * 16);
+                    _mm_stream_ps(at, texels[j]);
+                }
+            }
+            return;
+        }
+#endif
         for (int g = 0; g < N; g += 4) {
             if (!((keep >> g) & 15u)) continue;
             Lanes<4>::Vector channel[4], texels[4];
@@ -598,6 +637,9 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
         });
     }
     if (batch.count > 0) flush();
+#if defined(__SSE2__)
+    _mm_sfence();  // store_lanes' streaming stores ordered before the tile is done (another thread reads it)
+#endif
     return pixels_shaded;
 }
 

@@ -250,6 +250,44 @@ TEMPLATE_TEST_CASE_SIG("store_lanes writes the kept lanes as Surface::store does
     }
 }
 
+TEMPLATE_TEST_CASE_SIG("store_lanes streams whole lines of side-by-side quads, with Surface::store's bytes", "[lanes]",
+                       ((int N), N), 8, 16) {
+    Floats f;
+    // Rows of 40 RGBA32F texels: a line is 4 texels, so quads side by side from an x that is a
+    // multiple of 4 fill whole lines (streamed); from x = 2, or with a lane not kept, they do not.
+    for (const int x0 : {0, 4, 8, 2, 6}) {
+        for (const unsigned keep : {(1u << N) - 1u, ((1u << N) - 1u) & ~(1u << (N - 3))}) {
+            INFO("x " << x0 << ", keep " << keep);
+            raster::Surface wide(40, 6, raster::Format::R32G32B32A32_FLOAT), one(40, 6, raster::Format::R32G32B32A32_FLOAT);
+            wide.clear({0.25f, 0.5f, 0.75f, 1.0f});
+            one.clear({0.25f, 0.5f, 0.75f, 1.0f});
+            int qx[N / 4], qy[N / 4];
+            for (int q = 0; q < N / 4; ++q) {
+                qx[q] = x0 + 2 * q;
+                qy[q] = 2;
+            }
+            LaneVec<4, Lanes<N>> colour;
+            for (int c = 0; c < 4; ++c) {
+                for (int i = 0; i < N; ++i) colour[c][i] = f.next(-0.5f, 1.5f);
+            }
+            CHECK(pipeline::detail::streams_rows<N>(wide, qx, qy, keep) == (x0 % 4 == 0 && keep == (1u << N) - 1u));
+            pipeline::detail::store_lanes<N>(wide, qx, qy, keep, colour);
+            for (int i = 0; i < N; ++i) {
+                if (keep & (1u << i)) one.store(qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1), pipeline::lane(colour, i));
+            }
+            REQUIRE(std::memcmp(wide.bytes().data(), one.bytes().data(), one.bytes().size()) == 0);
+        }
+    }
+    // Quads not in one row of quads are not streamed.
+    raster::Surface target(40, 6, raster::Format::R32G32B32A32_FLOAT);
+    int qx[N / 4], qy[N / 4];
+    for (int q = 0; q < N / 4; ++q) {
+        qx[q] = 2 * q;
+        qy[q] = q == N / 4 - 1 ? 4 : 2;
+    }
+    CHECK_FALSE(pipeline::detail::streams_rows<N>(target, qx, qy, (1u << N) - 1u));
+}
+
 namespace {
 
 /// The one-lane pixel stage of each lane of `wide` (quads of four lanes, as the back end makes
