@@ -598,7 +598,9 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
 
     if (!primitives.empty()) {
         depth.prefetch(rect);
-        if (targets.color[0]) detail::prefetch_tile(*targets.color[0], rect);
+        // Not for a tile of one primitive (a full-screen pass): its colour lines are written
+        // whole by streaming stores (store_lanes), which a prefetch for writing would first read.
+        if (targets.color[0] && primitives.size() > 1) detail::prefetch_tile(*targets.color[0], rect);
     }
     detail::QuadBatch<N> batch;  // the quads waiting to be shaded
     const auto flush = [&] {
