@@ -97,11 +97,16 @@ struct TriangleLanes {
 };
 
 /// setup_triangle's arithmetic for the eight triangles of snapped corners (x[k][i], y[k][i]):
-/// 64-bit where setup_triangle's products are, the same steps otherwise.
+/// 64-bit where setup_triangle's products are, the same steps otherwise. Written without calls
+/// (no lambdas): a Debug build would compile a called function for the baseline, whose calling
+/// convention passes the 64-byte vectors differently from the AVX-512 caller's.
 [[gnu::always_inline]] inline void set_up_lanes(const Ints8 (&x)[3], const Ints8 (&y)[3], const Rect& clip,
                                                 TriangleLanes& out) {
-    const auto wide = [](Ints8 v) { return __builtin_convertvector(v, Longs8); };
-    out.area2 = wide(x[1] - x[0]) * wide(y[2] - y[0]) - wide(y[1] - y[0]) * wide(x[2] - x[0]);
+    const Longs8 x0 = __builtin_convertvector(x[0], Longs8), x1 = __builtin_convertvector(x[1], Longs8),
+                 x2 = __builtin_convertvector(x[2], Longs8);
+    const Longs8 y0 = __builtin_convertvector(y[0], Longs8), y1 = __builtin_convertvector(y[1], Longs8),
+                 y2 = __builtin_convertvector(y[2], Longs8);
+    out.area2 = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0);
     const Ints8 clockwise = __builtin_convertvector(out.area2 > 0, Ints8);  // -1 where sign is 1
     for (int i = 0; i < 3; ++i) {
         const int from = (i + 1) % 3, to = (i + 2) % 3;
@@ -109,7 +114,8 @@ struct TriangleLanes {
         const Ints8 a = clockwise ? -dy : dy, b = clockwise ? dx : -dx;
         out.a[i] = a;
         out.b[i] = b;
-        out.c[i] = -(wide(a) * wide(x[from]) + wide(b) * wide(y[from]));
+        out.c[i] = -(__builtin_convertvector(a, Longs8) * __builtin_convertvector(x[from], Longs8) +
+                     __builtin_convertvector(b, Longs8) * __builtin_convertvector(y[from], Longs8));
     }
     const Longs8 magnitude = out.area2 > 0 ? out.area2 : -out.area2;
     // Exact: |area2| < 2^52. Lanes of zero area give inf, unused.
@@ -117,19 +123,13 @@ struct TriangleLanes {
     for (int i = 0; i < 8; ++i) out.inv_area2[i] = float(inverse[i]);
     // centre_range: the centres in [lo, hi] are ceil((lo - 1/2) / 1) .. floor((hi - 1/2) / 1),
     // by arithmetic shifts (floor division by 2^subpixel_bits).
-    const auto lowest = [](const Ints8 (&v)[3]) {
-        const Ints8 m = v[0] < v[1] ? v[0] : v[1];
-        return m < v[2] ? m : v[2];
-    };
-    const auto highest = [](const Ints8 (&v)[3]) {
-        const Ints8 m = v[0] > v[1] ? v[0] : v[1];
-        return m > v[2] ? m : v[2];
-    };
+    const Ints8 x_low = x[0] < x[1] ? x[0] : x[1], y_low = y[0] < y[1] ? y[0] : y[1];
+    const Ints8 x_high = x[0] > x[1] ? x[0] : x[1], y_high = y[0] > y[1] ? y[0] : y[1];
+    const Ints8 x_min = x_low < x[2] ? x_low : x[2], y_min = y_low < y[2] ? y_low : y[2];
+    const Ints8 x_max = x_high > x[2] ? x_high : x[2], y_max = y_high > y[2] ? y_high : y[2];
     const int half = int(subpixel_half);
-    const auto first = [&](Ints8 lo) { return -((half - lo) >> subpixel_bits); };
-    const auto end = [&](Ints8 hi) { return ((hi - half) >> subpixel_bits) + 1; };
-    const Ints8 x_first = first(lowest(x)), x_end = end(highest(x));
-    const Ints8 y_first = first(lowest(y)), y_end = end(highest(y));
+    const Ints8 x_first = -((half - x_min) >> subpixel_bits), x_end = ((x_max - half) >> subpixel_bits) + 1;
+    const Ints8 y_first = -((half - y_min) >> subpixel_bits), y_end = ((y_max - half) >> subpixel_bits) + 1;
     const Ints8 left = Ints8{} + clip.left, top = Ints8{} + clip.top;
     const Ints8 right = Ints8{} + clip.right, bottom = Ints8{} + clip.bottom;
     out.left = x_first > left ? x_first : left;
