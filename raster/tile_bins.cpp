@@ -1,6 +1,7 @@
 #include "raster/tile_bins.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <stdexcept>
 #include <string>
 
@@ -39,13 +40,17 @@ void TileBins::bin(const SetupBuffer& buffer, int width, int height, int tile_si
 
 void TileBins::bin_rows(std::span<const SetupBuffer* const> parts, int first_row, int end_row) {
     for (int t = first_row * tiles_x_; t < end_row * tiles_x_; ++t) bins_[std::size_t(t)].clear();
+    // The tile of a pixel (bounds are clipped to the target: never negative), by a shift where the
+    // tile size is a power of two, as by default: four divisions a primitive and band otherwise.
+    const int shift = std::has_single_bit(unsigned(tile_size_)) ? std::countr_zero(unsigned(tile_size_)) : -1;
+    const auto tile = [&](int pixel) { return shift >= 0 ? pixel >> shift : pixel / tile_size_; };
     for (const SetupBuffer* part : parts) {
         for (const PrimitiveSetup& p : part->primitives()) {
             const Rect& r = p.bounds;
-            const int ty0 = std::max(r.top / tile_size_, first_row);
-            const int ty1 = std::min((r.bottom - 1) / tile_size_, end_row - 1);
+            const int ty0 = std::max(tile(r.top), first_row);
+            const int ty1 = std::min(tile(r.bottom - 1), end_row - 1);
             if (ty0 > ty1) continue;
-            const int tx0 = r.left / tile_size_, tx1 = (r.right - 1) / tile_size_;
+            const int tx0 = tile(r.left), tx1 = tile(r.right - 1);
             const BinnedPrimitive entry{&p, part->planes(p)};
             for (int ty = ty0; ty <= ty1; ++ty) {
                 for (int tx = tx0; tx <= tx1; ++tx) bins_[std::size_t(ty * tiles_x_ + tx)].push_back(entry);

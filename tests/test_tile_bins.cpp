@@ -55,7 +55,7 @@ TEST_CASE("TileBins: each primitive is in exactly the tiles its bounds touch, in
                          {{{1, 1, 0.5f, 1}, {199, 5, 0.5f, 1}, {100, 129, 0.5f, 1}}},
                          {{{195, 125, 0.5f, 1}, {199, 125, 0.5f, 1}, {195, 129, 0.5f, 1}}}});
     REQUIRE(buffer.primitives().size() == 4);
-    for (const int tile_size : {64, 16, 2}) {
+    for (const int tile_size : {64, 16, 2, 40, 6}) {  // powers of two (binned by shifts) and not
         INFO("tile size " << tile_size);
         raster::TileBins bins;
         bins.bin(buffer, w, h, tile_size);
