@@ -155,11 +155,10 @@ inline Lanes<4> eval_plane_quad(const float* planes, int plane, const raster::Qu
 /// triangle's inside), starting on a line in both rows.
 template <int N>
 inline bool streams_rows(const raster::Surface& target, const int* qx, const int* qy, unsigned keep) {
-    constexpr unsigned all = N == 32 ? ~0u : (1u << N) - 1u;
     if constexpr (N < 8) {
         return false;  // a quad's row of two texels is half a line
     } else {
-        if (keep != all) return false;
+        if (keep != (1u << N) - 1u) return false;
         for (int q = 1; q < N / 4; ++q) {
             if (qy[q] != qy[0] || qx[q] != qx[0] + 2 * q) return false;
         }
@@ -196,32 +195,32 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
         }
     };
     switch (target.format()) {
-    case raster::Format::R32G32B32A32_FLOAT:
+    case raster::Format::R32G32B32A32_FLOAT: {
+        // Whole cache lines (streams_rows) are stored around the caches, with no line read for
+        // ownership, the rows of texels in order for the write-combining buffers.
 #if defined(__SSE2__)
-        if (streams_rows<N>(target, qx, qy, keep)) {
-            // Whole cache lines written: stored around the caches (no line read for ownership),
-            // the rows of texels in order for the write-combining buffers.
-            std::byte* rows[2] = {target.texel_address(qx[0], qy[0]), target.texel_address(qx[0], qy[0] + 1)};
-            for (int g = 0; g < N; g += 4) {
-                Lanes<4>::Vector channel[4], texels[4];
-                for (int c = 0; c < 4; ++c) std::memcpy(&channel[c], reinterpret_cast<const float*>(&colour[c].v) + g, 16);
-                transpose4(channel, texels);  // its own inverse: texel j of quad g / 4 in lane order
-                for (int j = 0; j < 4; ++j) {
-                    float* at = reinterpret_cast<float*>(rows[j >> 1] + std::size_t(2 * (g / 4) + (j & 1)) * 16);
-                    _mm_stream_ps(at, texels[j]);
-                }
-            }
-            return;
-        }
+        const bool stream = streams_rows<N>(target, qx, qy, keep);
+#else
+        const bool stream = false;
 #endif
         for (int g = 0; g < N; g += 4) {
             if (!((keep >> g) & 15u)) continue;
             Lanes<4>::Vector channel[4], texels[4];
             for (int c = 0; c < 4; ++c) std::memcpy(&channel[c], reinterpret_cast<const float*>(&colour[c].v) + g, 16);
             transpose4(channel, texels);  // its own inverse
+#if defined(__SSE2__)
+            if (stream) {
+                for (int j = 0; j < 4; ++j) {  // texel j of quad g / 4, in lane order
+                    _mm_stream_ps(reinterpret_cast<float*>(target.texel_address(qx[g / 4] + (j & 1), qy[g / 4] + (j >> 1))),
+                                  texels[j]);
+                }
+                continue;
+            }
+#endif
             store_quad(g / 4, reinterpret_cast<const std::byte*>(texels), 16);
         }
         return;
+    }
     case raster::Format::R8G8B8A8_UNORM: {  // float4_to_unorm8x4: clamp (NaN to 0), * 255 + 0.5, truncate
         using Ints = typename LaneMask<N>::Vector;
         Ints word{};

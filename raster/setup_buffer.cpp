@@ -8,6 +8,15 @@
 
 namespace tessera::raster {
 
+namespace {
+/// Whether a triangle of twice the signed area area2 (positive when clockwise) is culled: zero
+/// area, or its facing by the cull mode; front: whether it faces the viewer.
+bool culled(const RasterizerState& state, std::int64_t area2, bool& front) {
+    front = (area2 > 0) != state.front_counter_clockwise;
+    return area2 == 0 || (state.cull == CullMode::Back && !front) || (state.cull == CullMode::Front && front);
+}
+}  // namespace
+
 void SetupBuffer::reset(int attribute_count, const Rect& clip, const RasterizerState& state) {
     attribute_count_ = attribute_count;
     clip_ = clip;
@@ -54,14 +63,8 @@ void SetupBuffer::push(PrimitiveSetup s, const ScreenVertex* v, const float* con
 void SetupBuffer::add_triangle(const ScreenVertex (&v)[3], const float* const (&attributes)[3],
                                    std::uint32_t primitive_id, unsigned edge_mask) {
     const SnappedTriangle snapped = snap_triangle(v[0], v[1], v[2]);
-    const std::int64_t area2 = snapped.area2;
-    if (area2 == 0) {
-        ++stats_.culled;
-        return;
-    }
-    const bool clockwise = area2 > 0;
-    const bool front = clockwise != state_.front_counter_clockwise;
-    if ((state_.cull == CullMode::Back && !front) || (state_.cull == CullMode::Front && front)) {
+    bool front = false;
+    if (culled(state_, snapped.area2, front)) {
         ++stats_.culled;
         return;
     }
@@ -186,9 +189,8 @@ void SetupBuffer::add_triangles(std::span<const SnappedVertex> vertices, std::sp
 #endif
         for (int i = 0; i < count; ++i) {
             // add_triangle's order: zero area and facing culled, then an empty bound dropped.
-            const std::int64_t area2 = lanes.area2[i];
-            const bool front = (area2 > 0) != state_.front_counter_clockwise;
-            if (area2 == 0 || (state_.cull == CullMode::Back && !front) || (state_.cull == CullMode::Front && front)) {
+            bool front = false;
+            if (culled(state_, lanes.area2[i], front)) {
                 ++stats_.culled;
                 continue;
             }
