@@ -33,6 +33,8 @@ namespace detail {
 
 /// A tile's depth test: the draw's depth buffer (none when the test is off) and its state.
 struct TileDepth {
+    typedef float pair __attribute__((vector_size(8)));  ///< a quad's row of two depths
+
     raster::Surface* target;  ///< null: no depth test
     raster::Comparison func;  ///< passes where `depth func stored`
     bool write;               ///< stores the depths that pass
@@ -44,9 +46,17 @@ struct TileDepth {
           func(state.depth.func),
           write(state.depth.enable && targets.depth && state.depth.write),
           min_depth(state.viewport.min_depth),
-          max_depth(state.viewport.max_depth) {}
+          max_depth(state.viewport.max_depth),
+          rejects_early(target && (!write || func != raster::Comparison::NotEqual)) {}
 
     explicit operator bool() const { return target != nullptr; }  ///< whether depth is tested
+
+    /// Whether a pixel that fails the test now fails it at any later point of the draw, so that
+    /// a stage that may discard can be spared it (passes_quad before the stage, test_quad after):
+    /// the draw's writes only move the stored depths towards failing (LESS, LESS_EQUAL, GREATER,
+    /// GREATER_EQUAL), keep them (EQUAL, no writes) or never reject (ALWAYS, NEVER); NOT_EQUAL
+    /// with writes can turn a failed pixel into a passing one.
+    bool rejects_early;
 
     /// Requests the tile's depth rows for writing before its first primitive (prefetch_tile).
     void prefetch(const raster::Rect& rect) const;
@@ -57,21 +67,8 @@ struct TileDepth {
     /// (the others keep theirs). Four lanes at once, the same bits as raster::compare lane by lane.
     unsigned test_quad(int x, int y, Lanes<4> z, unsigned mask) const {
         const Lanes<4> d = clamped(z);
-        Lanes<4> old;
-        typedef float pair __attribute__((vector_size(8)));
         const bool inside = x + 1 < target->width() && y + 1 < target->height();
-        if (inside) {
-            // Two 8-byte loads straight into the vector: a 16-byte load of two 8-byte stores to
-            // a buffer would miss store forwarding and stall.
-            pair top, bottom;
-            std::memcpy(&top, target->texel_address(x, y), sizeof top);
-            std::memcpy(&bottom, target->texel_address(x, y + 1), sizeof bottom);
-            old.v = __builtin_shufflevector(top, bottom, 0, 1, 2, 3);
-        } else {  // at the target's right or bottom edge: the lanes beyond it are not covered
-            for (int lane = 0; lane < 4; ++lane) {
-                old[lane] = mask & (1u << lane) ? target->load_depth(x + (lane & 1), y + (lane >> 1)) : 0.0f;
-            }
-        }
+        const Lanes<4> old = stored_quad(x, y, mask, inside);
         const unsigned pass = compare_bits(func, d, old) & mask;
         if (write && pass && inside) {
             // The whole quad back, the old depths where a lane did not pass: tiles are multiples
@@ -89,6 +86,13 @@ struct TileDepth {
             }
         }
         return pass;
+    }
+
+    /// test_quad's result without its writes: the early test of a stage that may discard
+    /// (rejects_early), whose kept pixels take test_quad after the stage.
+    unsigned passes_quad(int x, int y, Lanes<4> z, unsigned mask) const {
+        const bool inside = x + 1 < target->width() && y + 1 < target->height();
+        return compare_bits(func, clamped(z), stored_quad(x, y, mask, inside)) & mask;
     }
 
     /// test_quad for the covered pixels `mask` of eight in a row, pixel i at (x + i, y).
@@ -116,6 +120,24 @@ struct TileDepth {
     }
 
 private:
+    /// The stored depths of the quad at (x, y), the lanes outside `mask` 0 where the quad is
+    /// not `inside` the target.
+    Lanes<4> stored_quad(int x, int y, unsigned mask, bool inside) const {
+        Lanes<4> old;
+        if (inside) {
+            // Two 8-byte loads straight into the vector: a 16-byte load of two 8-byte stores to
+            // a buffer would miss store forwarding and stall.
+            pair top, bottom;
+            std::memcpy(&top, target->texel_address(x, y), sizeof top);
+            std::memcpy(&bottom, target->texel_address(x, y + 1), sizeof bottom);
+            old.v = __builtin_shufflevector(top, bottom, 0, 1, 2, 3);
+        } else {  // at the target's right or bottom edge: the lanes beyond it are not covered
+            for (int lane = 0; lane < 4; ++lane) {
+                old[lane] = mask & (1u << lane) ? target->load_depth(x + (lane & 1), y + (lane >> 1)) : 0.0f;
+            }
+        }
+        return old;
+    }
     /// Depths clamped to the viewport's range.
     template <int N>
     Lanes<N> clamped(Lanes<N> z) const {
@@ -383,6 +405,16 @@ std::uint64_t shade_tile(const Shader& shader, const PipelineState& state, const
                         if ((mask & (1u << lane)) && !depth_passes(lane)) mask &= ~(1u << lane);
                     }
                 }
+            } else if (may_discard && depth.rejects_early) {
+                // Only the final failures before a stage that may discard (the lane path's
+                // TileDepth::passes_quad); the pixels kept take the test after the stage.
+                const unsigned passed = depth.passes_quad(q.x, q.y, z, mask);
+                for (unsigned m = mask & ~passed; m; m &= m - 1) {  // capture sees each failure once
+                    const int lane = __builtin_ctz(m);
+                    const int x = q.x + (lane & 1), y = q.y + (lane >> 1);
+                    capture.depth_test(x, y, depths[std::size_t(lane)], depth.target->load_depth(x, y), false);
+                }
+                mask = passed;
             }
             if (mask == 0) return;
             // Planes across the four lanes, then gathered into each lane's input.
@@ -611,9 +643,12 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
         constexpr auto small = N >= 8 ? raster::SmallTriangles::pixels : raster::SmallTriangles::blocks;
         raster::rasterize<small>(*binned.setup, rect, [&](const raster::QuadFragment& q) {
             unsigned m = q.mask;
-            // Early depth, before any interpolation, where the stage cannot discard (shade_tile's).
+            // Early depth, before any interpolation (shade_tile's): the test where the stage
+            // cannot discard, else its final failures (TileDepth::rejects_early).
             if (depth && !may_discard) {
                 m = depth.test_quad(q.x, q.y, detail::eval_plane_quad(planes, 0, q), m);
+            } else if (may_discard && depth.rejects_early) {
+                m = depth.passes_quad(q.x, q.y, detail::eval_plane_quad(planes, 0, q), m);
             }
             if (m == 0) return;
             // A full batch goes when the next quad comes, and so does one with an earlier

@@ -10,6 +10,7 @@
 #include <limits>
 #include <span>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "pipeline/back_end.hpp"
@@ -813,6 +814,110 @@ TEMPLATE_TEST_CASE_SIG("Quads of many small primitives share lane calls: the byt
                 INFO((depth ? "depth, " : "no depth, ") << lanes << " lanes, " << threads << " threads");
                 CHECK(render(threads, lanes) == expected);
             }
+        }
+    }
+}
+
+namespace {
+
+/// An opaque pixel stage: its colour.
+struct OpaqueShader {
+    MixedIn<float> vertex(const MixedIn<float>& v) const { return v; }
+    template <class F>
+    pipeline::Vec4<F> pixel(const MixedIn<F>& in) const {
+        return in.colour;
+    }
+};
+
+/// A pixel stage that may discard: its colour where colour.x is at least 0.25, else nothing.
+struct ClipShader {
+    MixedIn<float> vertex(const MixedIn<float>& v) const { return v; }
+    template <class F>
+    auto pixel(const MixedIn<F>& in) const {
+        return pipeline::clip(in.colour.x - 0.25f, in.colour);
+    }
+};
+
+/// A vertex at NDC (x, y) and depth z: colour.x 0 on the viewport's left edge and 1 on its
+/// right (the left quarter is discarded by ClipShader), colour.z `blue`.
+MixedIn<float> clip_vertex(float x, float y, float z, float blue) {
+    return {{x, y, z, 1.0f}, {(x + 1.0f) * 0.5f, 0.5f, blue, 1.0f}};
+}
+
+/// Two triangles over the whole viewport at depth z.
+std::vector<MixedIn<float>> clip_quad(float z, float blue) {
+    const auto v = [&](float x, float y) { return clip_vertex(x, y, z, blue); };
+    return {v(-1, -1), v(-1, 1), v(1, 1), v(-1, -1), v(1, 1), v(1, -1)};
+}
+
+}  // namespace
+
+TEST_CASE("A stage that may discard is not run where the depth test has failed for good, at every width",
+          "[lanes][output-merger]") {
+    // An opaque layer at depth 0.3, then ClipShader's layer with each comparison function. Where
+    // the draw's writes can only make a failed pixel fail again (every function but NOT_EQUAL with
+    // writes) it is rejected before the stage, so not shaded; the colours are those of the test
+    // after the stage either way.
+    using raster::Comparison;
+    constexpr int w = 40, h = 24;
+    struct Case {
+        Comparison func;
+        float z;
+        bool write;
+        std::uint64_t shaded;  // pixels the second draw's stage ran for
+        bool drawn;            // whether the second layer shows where it is not discarded
+    };
+    const std::uint64_t all = std::uint64_t(w * h);
+    const std::vector<Case> cases{
+        {Comparison::Less, 0.5f, true, 0, false},        {Comparison::Less, 0.2f, true, all, true},
+        {Comparison::LessEqual, 0.3f, true, all, true},  {Comparison::Greater, 0.2f, true, 0, false},
+        {Comparison::GreaterEqual, 0.5f, true, all, true}, {Comparison::Equal, 0.3f, true, all, true},
+        {Comparison::Equal, 0.5f, true, 0, false},       {Comparison::Never, 0.2f, true, 0, false},
+        {Comparison::Always, 0.9f, true, all, true},     {Comparison::NotEqual, 0.3f, false, 0, false},
+        {Comparison::NotEqual, 0.3f, true, all, false},  {Comparison::NotEqual, 0.5f, true, all, true}};
+    for (const Case& c : cases) {
+        for (const int lanes : {1, 4, 8, 16}) {
+            INFO("func " << int(c.func) << " z " << c.z << " write " << c.write << ", " << lanes << " lanes");
+            test::DrawTargets t(w, h, raster::Format::R32G32B32A32_FLOAT);
+            pipeline::Renderer renderer({1, 16, lanes});
+            const auto first = clip_quad(0.3f, 0.0f), second = clip_quad(c.z, 1.0f);
+            renderer.draw(OpaqueShader{}, std::span<const MixedIn<float>>(first), t.state, t.targets);
+            t.state.depth.func = c.func;
+            t.state.depth.write = c.write;
+            const pipeline::DrawStats stats =
+                renderer.draw(ClipShader{}, std::span<const MixedIn<float>>(second), t.state, t.targets);
+            CHECK(stats.pixels_shaded == c.shaded);
+            // The right half: the second layer's blue where it passed, else the first's.
+            CHECK(t.colour.load(w - 3, h / 2).z == (c.drawn ? 1.0f : 0.0f));
+            CHECK(t.colour.load(1, h / 2).z == 0.0f);  // discarded: the first layer's
+        }
+    }
+    // NOT_EQUAL with writes: a pixel that fails can pass once an earlier triangle of the same
+    // draw has written it, even one whose quads still wait in the lane batch when the pixel is
+    // rasterized, so it must reach the stage. Over the layer at 0.3, a small triangle at 0.6 then
+    // the same at 0.3: three quads each, from pixel (36, 12), the second's blue wins.
+    for (const int lanes : {1, 4, 8, 16}) {
+        INFO(lanes << " lanes");
+        test::DrawTargets t(w, h, raster::Format::R32G32B32A32_FLOAT);
+        pipeline::Renderer renderer({1, 16, lanes});
+        const auto first = clip_quad(0.3f, 0.0f);
+        renderer.draw(OpaqueShader{}, std::span<const MixedIn<float>>(first), t.state, t.targets);
+        t.state.depth.func = Comparison::NotEqual;
+        t.state.rasterizer.cull = raster::CullMode::None;
+        const auto ndc_x = [&](float px) { return px / float(w) * 2.0f - 1.0f; };
+        const auto ndc_y = [&](float py) { return 1.0f - py / float(h) * 2.0f; };
+        std::vector<MixedIn<float>> small;
+        for (const auto& [z, blue] : {std::pair{0.6f, 0.5f}, std::pair{0.3f, 1.0f}}) {
+            for (const auto& [px, py] : {std::pair{36.0f, 12.0f}, std::pair{40.0f, 12.0f}, std::pair{36.0f, 16.0f}}) {
+                small.push_back(clip_vertex(ndc_x(px), ndc_y(py), z, blue));
+            }
+        }
+        const pipeline::DrawStats stats =
+            renderer.draw(ClipShader{}, std::span<const MixedIn<float>>(small), t.state, t.targets);
+        CHECK(stats.pixels_shaded > 8u);
+        for (const auto& [x, y] : {std::pair{36, 12}, std::pair{37, 13}, std::pair{38, 12}}) {
+            CHECK(t.colour.load(x, y).z == 1.0f);
+            CHECK(t.depth.load_depth(x, y) == 0.3f);
         }
     }
 }
