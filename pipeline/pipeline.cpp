@@ -142,7 +142,22 @@ std::pair<int, int> validate_targets(const RenderTargets& targets) {
         check(*targets.depth, "depth buffer");
     }
     if (width == 0) throw std::invalid_argument("no render target or depth buffer is bound");
+    for (std::size_t i = 0; i < targets.clear_color.size(); ++i) {
+        if (targets.clear_color[i] && !targets.color[i]) {
+            throw std::invalid_argument("a clear value for render target " + std::to_string(i) + ", which is not bound");
+        }
+    }
+    if (targets.clear_depth && !targets.depth) {
+        throw std::invalid_argument("a depth clear value, but no depth buffer is bound");
+    }
     return {width, height};
+}
+
+void clear_tile(const RenderTargets& targets, const raster::Rect& rect) {
+    for (std::size_t i = 0; i < targets.color.size(); ++i) {
+        if (targets.clear_color[i]) targets.color[i]->clear_rect(*targets.clear_color[i], rect);
+    }
+    if (targets.clear_depth) targets.depth->clear_rect(glm::vec4(*targets.clear_depth), rect);
 }
 
 }  // namespace tessera::pipeline

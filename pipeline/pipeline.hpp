@@ -50,7 +50,8 @@ struct DrawStats {
 };
 
 /// Checks the bound targets before any work: at least one, all the same size, colour formats
-/// for colour slots and D32_FLOAT for depth. Returns the common size.
+/// for colour slots and D32_FLOAT for depth, clear values only for bound targets. Returns the
+/// common size.
 std::pair<int, int> validate_targets(const RenderTargets& targets);
 
 
@@ -283,8 +284,10 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
     for (Worker& w : workers_) w.pixels_shaded = 0;
     PixelCapture* capture = capture_ && capture_->enabled ? capture_ : nullptr;
     if (capture) capture->draws.push_back({std::string(shader_name<Shader>()), targets, {}});
+    const bool clears = targets.clears();
     pool_.parallel_for(std::size_t(bins_.tile_count()), [&](std::size_t tile, int worker) {
         const raster::Rect rect = bins_.tile_rect(int(tile));
+        if (clears) clear_tile(targets, raster::intersect(rect, {0, 0, width, height}));
         // One branch per tile: only the tile of the captured pixel takes the recording path.
         if (capture && capture->x >= rect.left && capture->x < rect.right && capture->y >= rect.top &&
             capture->y < rect.bottom) {

@@ -58,4 +58,17 @@ void Surface::clear_rows(const glm::vec4& value, int first_row, int end_row) {
     }
 }
 
+void Surface::clear_rect(const glm::vec4& value, const Rect& rect) {
+    if (empty() || rect.empty()) return;
+    if (rect.left == 0 && rect.right == width_) return clear_rows(value, rect.top, rect.bottom);
+    std::byte* first = texel_address(rect.left, rect.top);
+    const std::size_t row = std::size_t(rect.right - rect.left) * bytes_per_texel(format_);
+    store(rect.left, rect.top, value);
+    // The first row by doubling copies (clear_rows'), then a copy of it a row.
+    for (std::size_t done = bytes_per_texel(format_); done < row; done *= 2) {
+        std::memcpy(first + done, first, std::min(done, row - done));
+    }
+    for (int y = rect.top + 1; y < rect.bottom; ++y) std::memcpy(texel_address(rect.left, y), first, row);
+}
+
 }  // namespace tessera::raster

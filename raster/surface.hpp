@@ -12,6 +12,8 @@
 
 #include <glm/vec4.hpp>
 
+#include "raster/state.hpp"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -157,6 +159,8 @@ public:
     void clear(const glm::vec4& value) { clear_rows(value, 0, height_); }
     /// Stores value into every texel of rows [first_row, end_row) (in range, first_row <= end_row).
     void clear_rows(const glm::vec4& value, int first_row, int end_row);
+    /// Stores value into every texel of `rect` (in range): clear's bytes.
+    void clear_rect(const glm::vec4& value, const Rect& rect);
 
     /// The float at (x, y) of a 32-bit float surface (D32_FLOAT, R32_FLOAT), without the format
     /// switch: the depth test's fast path.

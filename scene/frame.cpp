@@ -397,13 +397,14 @@ shaders::TessellationQuadShader FrameRenderer::terrain_shader(const FrameSetting
 /// 1. Shadow: light 0's depth of the terrain and the objects, no pixel stage.
 void FrameRenderer::shadow_pass(const Shaders& shaders, FrameStats* stats) {
     run_pass(stats, capture_, "shadow", [&] {
-        renderer_.clear(shadow_map_, glm::vec4(1.0f));
         pipeline::RenderTargets targets;
         targets.depth = &shadow_map_;
+        targets.clear_depth = 1.0f;  // by the first draw, tile by tile (RenderTargets::clear_depth)
         const States states(pipeline::full_viewport(shadow_map_size, shadow_map_size));
         const TerrainDepthOnly terrain{shaders.terrain_shadow};
         PassStats pass;
         const pipeline::DrawStats t = draw_mesh(renderer_, terrain, terrain_, states.patches, targets);
+        targets.clear_depth.reset();
         pass.patches = t.primitives;
         pass.draws += t;
         pass.draws += draw_mesh(renderer_, ObjectDepthOnly{&shaders.sphere_shadow}, sphere_, states.solid, targets);
@@ -416,15 +417,18 @@ template <class Terrain, class Sphere, class Cube, class Snow>
 PassStats FrameRenderer::draw_view(const Terrain& terrain, const Sphere& sphere, const Cube& cube, const Snow& snow,
                                    const States& states, raster::Surface& colour, const glm::vec4& clear,
                                    bool wireframe) {
-    renderer_.clear(colour, clear);
-    renderer_.clear(depth_buffer_, glm::vec4(1.0f));
     pipeline::RenderTargets targets;
     targets.color[0] = &colour;
     targets.depth = &depth_buffer_;
+    // Cleared by the first draw, tile by tile (RenderTargets::clear_color).
+    targets.clear_color[0] = clear;
+    targets.clear_depth = 1.0f;
     pipeline::PipelineState patches = states.patches;
     if (wireframe) patches.rasterizer.fill = raster::FillMode::Wireframe;
     PassStats pass;
     const pipeline::DrawStats t = draw_mesh(renderer_, terrain, terrain_, patches, targets);
+    targets.clear_color[0].reset();
+    targets.clear_depth.reset();
     pass.patches = t.primitives;
     pass.draws += t;
     pass.draws += draw_mesh(renderer_, sphere, sphere_, states.solid, targets);

@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <utility>
@@ -357,4 +358,87 @@ TEST_CASE("Renderer::clear writes Surface::clear's bytes on any thread count, an
             }
         }
     }
+}
+
+TEST_CASE("Surface::clear_rect writes clear's bytes inside the rectangle and nothing outside", "[output-merger]") {
+    const glm::vec4 value(0.25f, -1.5f, 0.75f, 2.0f);
+    for (const raster::Format format : {raster::Format::R8G8B8A8_UNORM, raster::Format::R32G32B32A32_FLOAT,
+                                        raster::Format::D32_FLOAT, raster::Format::R8_UNORM}) {
+        for (const raster::Rect rect : {raster::Rect{3, 2, 40, 9}, raster::Rect{0, 0, 41, 11}, raster::Rect{40, 10, 41, 11},
+                                        raster::Rect{0, 4, 41, 6}, raster::Rect{5, 5, 5, 9}}) {
+            INFO(raster::format_name(format) << " rect " << rect.left << "," << rect.top << " .. " << rect.right << ","
+                                             << rect.bottom);
+            raster::Surface target(41, 11, format), inside(41, 11, format), outside(41, 11, format);
+            target.clear(glm::vec4(0.5f));
+            inside.clear(value);
+            outside.clear(glm::vec4(0.5f));
+            target.clear_rect(value, rect);
+            const std::size_t texel = raster::bytes_per_texel(format);
+            int differ = 0;
+            for (int y = 0; y < 11; ++y) {
+                for (int x = 0; x < 41; ++x) {
+                    const bool in = x >= rect.left && x < rect.right && y >= rect.top && y < rect.bottom;
+                    differ += std::memcmp(target.texel_address(x, y), (in ? inside : outside).texel_address(x, y), texel) != 0;
+                }
+            }
+            CHECK(differ == 0);
+        }
+    }
+}
+
+TEST_CASE("A draw's clear values clear every tile of its targets as Renderer::clear does, then draw", "[output-merger]") {
+    // A target whose size is not a multiple of the tile, a triangle over part of it (most tiles
+    // have no primitive), colour targets of two formats and depth, on 1, 2 and 3 threads, on one
+    // lane and the native width: the bytes of Renderer::clear then the same draw.
+    constexpr int w = 75, h = 43;
+    const std::vector<test::PositionVertex> triangle{{{-0.5f, -0.5f, 0.25f, 1}}, {{-0.5f, 0.9f, 0.25f, 1}},
+                                                     {{0.3f, 0.9f, 0.75f, 1}}};
+    const glm::vec4 clear_colour(0.1f, 0.2f, 0.3f, 0.4f);
+    const auto draw = [&](bool in_draw, raster::Format format, int threads, int lanes) {
+        test::DrawTargets t(w, h, format);
+        t.colour.clear(glm::vec4(0.9f));
+        t.depth.clear(glm::vec4(0.0f));  // a depth test against it would fail everywhere
+        t.state.rasterizer.cull = raster::CullMode::None;
+        pipeline::Renderer renderer({threads, 16, lanes});
+        if (in_draw) {
+            t.targets.clear_color[0] = clear_colour;
+            t.targets.clear_depth = 1.0f;
+        } else {
+            renderer.clear(t.colour, clear_colour);
+            renderer.clear(t.depth, glm::vec4(1.0f));
+        }
+        const pipeline::DrawStats stats =
+            renderer.draw(FlatShader{{1, 0, 0, 1}}, std::span<const test::PositionVertex>(triangle), t.state, t.targets);
+        CHECK(stats.pixels_shaded > 200u);
+        std::vector<std::byte> bytes(t.colour.bytes().begin(), t.colour.bytes().end());
+        bytes.insert(bytes.end(), t.depth.bytes().begin(), t.depth.bytes().end());
+        return bytes;
+    };
+    for (const raster::Format format : {raster::Format::R8G8B8A8_UNORM, raster::Format::R32G32B32A32_FLOAT}) {
+        const std::vector<std::byte> expected = draw(false, format, 1, 1);
+        for (const int threads : {1, 2, 3}) {
+            for (const int lanes : {1, 0}) {
+                INFO(raster::format_name(format) << ", " << threads << " threads, lanes " << lanes);
+                CHECK(draw(true, format, threads, lanes) == expected);
+            }
+        }
+    }
+    // Clear values for targets that are not bound are refused before any work.
+    raster::Surface colour(w, h, raster::Format::R8G8B8A8_UNORM);
+    colour.clear(glm::vec4(0.9f));
+    const glm::vec4 before = colour.load(0, 0);
+    pipeline::PipelineState state;
+    state.viewport = pipeline::full_viewport(w, h);
+    pipeline::Renderer renderer({1});
+    pipeline::RenderTargets targets;
+    targets.color[0] = &colour;
+    targets.clear_color[1] = clear_colour;
+    const auto tri = std::span<const test::PositionVertex>(triangle);
+    CHECK_THROWS_WITH(renderer.draw(FlatShader{{1, 0, 0, 1}}, tri, state, targets),
+                      Catch::Contains("render target 1, which is not bound"));
+    targets.clear_color[1].reset();
+    targets.clear_depth = 1.0f;
+    CHECK_THROWS_WITH(renderer.draw(FlatShader{{1, 0, 0, 1}}, tri, state, targets),
+                      Catch::Contains("no depth buffer is bound"));
+    CHECK(colour.load(0, 0) == before);
 }
