@@ -10,7 +10,7 @@
 // - BM_TriangleSetupBatch: the same through raster::SetupBuffer::add_triangles, eight at a time;
 // - BM_ClipAndSetup: the same triangles from clip space through pipeline::clip_and_setup
 //   (clip tests, divide by w, viewport, setup), as the front end runs it per primitive;
-// - BM_Binning: set-up primitives per second sorted into 64 x 64 tiles (raster::TileBins).
+// - BM_Binning: set-up primitives per second sorted into the default tiles (raster::TileBins).
 // Release builds only.
 #include <benchmark/benchmark.h>
 

@@ -22,9 +22,10 @@ struct BinnedPrimitive {
 /// Screen tiles and, per tile, the primitives that may touch it in submission order.
 class TileBins {
 public:
-    /// Tiles of 64 x 64 pixels: small enough to balance the threads, large enough to amortise a
-    /// primitive's setup over many pixels.
-    static constexpr int default_tile_size = 64;
+    /// Tiles of 128 x 128 pixels: enough tiles to balance the threads (60 at 1280 x 720, 256 in
+    /// the 2048 x 2048 shadow map), few enough that a primitive seldom straddles several
+    /// (measured against 32, 64 and 256 on the canonical frame: docs/benchmarks.md).
+    static constexpr int default_tile_size = 128;
 
     /// Sorts the primitives of `parts` into the tiles of a width x height target by their
     /// bounds: those of parts[0] in its order, then those of parts[1], and so on (the front
