@@ -23,7 +23,8 @@ struct RenderTargets {
     /// (Renderer::clear's bytes), each tile just before its primitives, by the thread that then
     /// draws there, so the tile's lines are in that thread's cache when the depth test and the
     /// writes reach them (a clear of the whole target beforehand leaves them in memory; llvmpipe
-    /// bins its clears per tile too). A draw that throws clears nothing.
+    /// bins its clears per tile too). A draw refused for its state, targets or input (it throws
+    /// before its back end starts) clears nothing.
     std::array<std::optional<glm::vec4>, raster::max_render_targets> clear_color{};
     std::optional<float> clear_depth;  ///< the depth buffer's clear on load (see clear_color)
 
