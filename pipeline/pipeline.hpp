@@ -286,8 +286,8 @@ void Renderer::shade_tiles(const Shader& shader, const PipelineState& state, con
     if (capture) capture->draws.push_back({std::string(shader_name<Shader>()), targets, {}});
     const bool clears = targets.clears();
     pool_.parallel_for(std::size_t(bins_.tile_count()), [&](std::size_t tile, int worker) {
-        const raster::Rect rect = bins_.tile_rect(int(tile));
-        if (clears) clear_tile(targets, raster::intersect(rect, {0, 0, width, height}));
+        const raster::Rect rect = bins_.tile_rect(int(tile));  // inside width x height
+        if (clears) clear_tile(targets, rect);
         // One branch per tile: only the tile of the captured pixel takes the recording path.
         if (capture && capture->x >= rect.left && capture->x < rect.right && capture->y >= rect.top &&
             capture->y < rect.bottom) {

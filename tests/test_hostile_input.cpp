@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -99,25 +101,44 @@ TEST_CASE("tessera rasterize rejects screen-space input beyond the fixed-point r
 namespace {
 
 /// Runs tessera with stdout to /dev/null and returns its peak resident memory in KiB (or -1 when
-/// it did not exit with 0), measured for that one process.
+/// it did not exit with 0), measured for that one process. Not as a child of this process: a
+/// forked child's peak counts the pages it shares with this one until its exec, which is all of
+/// the test binary's memory (hundreds of MB when every test runs in one process). So a shell
+/// started here starts tessera in the background and exits; tessera, a fork of that small shell,
+/// is handed to this process (a subreaper), which collects its usage.
 long peak_rss_kib(const std::vector<std::string>& args) {
+    std::string command = "\"$0\"";
+    for (std::size_t i = 1; i <= args.size(); ++i) command += " \"$" + std::to_string(i) + "\"";
+    command += " >/dev/null </dev/null & echo $!";
+    std::vector<std::string> words = {"/bin/sh", "-c", command, TESSERA_BINARY};
+    words.insert(words.end(), args.begin(), args.end());
     std::vector<char*> argv;
-    std::string binary = TESSERA_BINARY;
-    argv.push_back(binary.data());
-    std::vector<std::string> copies = args;
-    for (std::string& a : copies) argv.push_back(a.data());
+    for (std::string& w : words) argv.push_back(w.data());
     argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int null = ::open("/dev/null", O_WRONLY);
-        ::dup2(null, 1);
+    int pipe_fds[2];
+    if (::pipe(pipe_fds) != 0 || ::prctl(PR_SET_CHILD_SUBREAPER, 1) != 0) return -1;
+    const pid_t shell = ::fork();
+    if (shell == 0) {
+        ::dup2(pipe_fds[1], 1);
+        ::close(pipe_fds[0]);
+        ::close(pipe_fds[1]);
         ::execv(argv[0], argv.data());
         ::_exit(127);
     }
+    ::close(pipe_fds[1]);
+    std::string pid_text;
+    char c = 0;
+    while (::read(pipe_fds[0], &c, 1) == 1) pid_text += c;
+    ::close(pipe_fds[0]);
     int status = 0;
+    // Once the shell is reaped, tessera is this process's child.
+    const bool shell_ok = ::waitpid(shell, &status, 0) == shell && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    const pid_t tessera = shell_ok ? pid_t(std::atol(pid_text.c_str())) : 0;
     struct rusage usage {};
-    if (::wait4(pid, &status, 0, &usage) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
-    return usage.ru_maxrss;
+    const bool ok = tessera > 0 && ::wait4(tessera, &status, 0, &usage) == tessera && WIFEXITED(status) &&
+                    WEXITSTATUS(status) == 0;
+    ::prctl(PR_SET_CHILD_SUBREAPER, 0);
+    return ok ? usage.ru_maxrss : -1;
 }
 
 }  // namespace
