@@ -27,6 +27,12 @@ endif()
 if(TESSERA_WERROR)
   add_compile_options(-Werror)
 endif()
+# Loops and jump targets on 32-byte boundaries: the lane kernels' speed moved by up to a sixth
+# with changes elsewhere in the code (their placement), and this alignment measured back at the
+# best placement (docs/benchmarks.md, 2026-12-24 evening).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-falign-loops=32 -falign-jumps=32)
+endif()
 # The sanitizer flags, kept in variables: the install test (examples/) builds an outside project
 # against the installed, instrumented libraries with the same flags.
 set(TESSERA_SANITIZER_COMPILE_FLAGS "")

@@ -656,7 +656,11 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
             // uncovered copies of its first quad.
             int& count = batch.count;
             bool overlap = false;
-            for (int k = 0; k < count; ++k) overlap = overlap || (batch.qx[k] == q.x && batch.qy[k] == q.y);
+            // A primitive covers a quad once: only a batch holding another primitive's quads can
+            // hold this one's place.
+            if (count > 0 && (batch.mixed || batch.from[0]->setup != binned.setup)) {
+                for (int k = 0; k < count; ++k) overlap = overlap || (batch.qx[k] == q.x && batch.qy[k] == q.y);
+            }
             if (overlap) {
                 batch.fill_up();
                 count = quads;
