@@ -116,8 +116,21 @@ long peak_rss_kib(const std::vector<std::string>& args) {
     for (std::string& w : words) argv.push_back(w.data());
     argv.push_back(nullptr);
     int pipe_fds[2];
-    if (::pipe(pipe_fds) != 0 || ::prctl(PR_SET_CHILD_SUBREAPER, 1) != 0) return -1;
+    if (::pipe(pipe_fds) != 0) return -1;
+    const auto close_pipe = [&] {
+        ::close(pipe_fds[0]);
+        ::close(pipe_fds[1]);
+    };
+    if (::prctl(PR_SET_CHILD_SUBREAPER, 1) != 0) {
+        close_pipe();
+        return -1;
+    }
     const pid_t shell = ::fork();
+    if (shell < 0) {  // no child to wait for: waitpid below would take any child of this process
+        close_pipe();
+        ::prctl(PR_SET_CHILD_SUBREAPER, 0);
+        return -1;
+    }
     if (shell == 0) {
         ::dup2(pipe_fds[1], 1);
         ::close(pipe_fds[0]);
