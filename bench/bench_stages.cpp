@@ -4,6 +4,10 @@
 //   scene pass's TessellationQuadShader::domain (range(0) = 0; displaced surface point, world
 //   position, light 0's clip position) and the depth passes' DepthShader::domain (1), through
 //   pipeline::run_domain_stage on one lane (lanes:1) or the native width (lanes:0);
+// - BM_PatchConstantStage: patches per second of the terrain's patch-constant stage (frustum
+//   test, five heightmap reads, distance factors) over all of the grid's 100 x 100 patches under the
+//   default camera, through pipeline::run_patch_constant_stage on one lane (lanes:1) or the
+//   native width (lanes:0);
 // - BM_TriangleSetup: triangle setups per second, raster::SetupBuffer::add_triangle (facing,
 //   fixed-point edge functions, bounds, interpolation planes) for 100k small screen triangles
 //   carrying `attributes` floats each (0: the shadow pass; 18: the terrain's pixel input);
@@ -44,17 +48,29 @@ constexpr int width = 1280, height = 720;
 
 /// One patch's domain points through the domain stage, all factors `factor`, on one lane
 /// (range(2) = 1) or the native width (0).
-template <class Shader>
-void domain_stage(benchmark::State& st, Shader& shader, float factor) {
+/// The canonical heightmap, as the frame's passes read it.
+pipeline::Texture2D canonical_heightmap() {
     const scene::Assets assets = scene::generate_assets();
-    const pipeline::Texture2D heightmap(std::span<const std::uint8_t>(assets.heightmap.pixels), assets.heightmap.width,
-                                        assets.heightmap.height, 1);
+    return pipeline::Texture2D(std::span<const std::uint8_t>(assets.heightmap.pixels), assets.heightmap.width,
+                               assets.heightmap.height, 1);
+}
+
+/// A terrain shader as the scene pass sets it up: the default camera, `heightmap` (which must
+/// outlive it); validated.
+template <class Shader>
+void view_terrain(Shader& shader, const pipeline::Texture2D& heightmap) {
     const scene::Camera camera;
     shader.matrices.view = camera.view();
     shader.matrices.projection = camera.projection();
     shader.tessellation.camera_position = camera.position();
     shader.heightmap.texture = heightmap;
     shader.validate();
+}
+
+template <class Shader>
+void domain_stage(benchmark::State& st, Shader& shader, float factor) {
+    const pipeline::Texture2D heightmap = canonical_heightmap();
+    view_terrain(shader, heightmap);
     // The patch in the middle of the grid.
     const scene::Mesh patches = scene::terrain_patches();
     const std::size_t patch = std::size_t(scene::terrain_patches_per_side / 2 * scene::terrain_patches_per_side +
@@ -100,6 +116,32 @@ void BM_DomainStage(benchmark::State& st) {
 BENCHMARK(BM_DomainStage)
     ->ArgsProduct({{0, 1}, {2, 16, 64}, {1, 0}})
     ->ArgNames({"depth_shader", "factor", "lanes"});
+
+/// args: lanes (1 one lane, 0 native).
+void BM_PatchConstantStage(benchmark::State& st) {
+    const pipeline::Texture2D heightmap = canonical_heightmap();
+    shaders::TessellationQuadShader terrain;
+    view_terrain(terrain, heightmap);
+    const scene::Mesh patches = scene::terrain_patches();
+    std::vector<shaders::VertexIn> shaded;
+    for (const scene::MeshVertex& v : patches.vertices) shaded.push_back(terrain.vertex(v));
+    const std::size_t count = patches.indices.size() / 4;
+    std::vector<shaders::TessellationFactors> factors(count);
+    const pipeline::LaneWidth lanes = st.range(0) == 1 ? pipeline::LaneWidth::one : pipeline::native_lane_width();
+    for (auto _ : st) {
+        pipeline::run_patch_constant_stage<shaders::TessellationQuadShader, shaders::VertexIn>(
+            lanes, terrain, count,
+            [&](std::size_t p, int i) -> const shaders::VertexIn& { return shaded[patches.indices[p * 4 + std::size_t(i)]]; },
+            factors.data());
+        benchmark::DoNotOptimize(factors.data());
+        benchmark::ClobberMemory();
+    }
+    st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(count));
+    st.counters["culled"] = double(std::count_if(factors.begin(), factors.end(),
+                                                 [](const shaders::TessellationFactors& f) { return f.edges[0] == 0.0f; }));
+    st.counters["lanes"] = double(int(lanes));
+}
+BENCHMARK(BM_PatchConstantStage)->Arg(1)->Arg(0)->ArgNames({"lanes"});
 
 /// 100k right triangles with legs of 4.5 pixels (about 10 pixels each) on a grid over the
 /// screen, clockwise (front-facing), in clip space (w = 1), each vertex followed by

@@ -74,6 +74,7 @@ struct FrontEndScratch {
     TessellatorOutput tessellated;    ///< one patch's domain points and primitives, when not a stored pattern
     std::vector<std::byte> domain_out;  ///< one patch's domain-stage outputs
     std::vector<std::byte> emitted;     ///< one primitive's geometry-stage outputs
+    std::vector<std::byte> constants;   ///< one chunk's patch constants
     std::vector<std::byte> prepared;    ///< one patch's domain points prepared (PreparedVertex)
     std::vector<std::byte> snapped;     ///< the same points snapped (raster::SnappedVertex)
 };
@@ -188,6 +189,15 @@ concept HasLaneDomainStage =
         { s.domain(c, uv, patch) } -> LanesOf<typename TessellationTypes<S, VOut>::DomainOut, N>;
     };
 
+/// Whether S's patch-constant stage runs on N lanes: patch_constants(InputPatch of
+/// RebindLanes<VOut, Lanes<N>>) returns RebindLanes<Constants, Lanes<N>>, N patches a call.
+template <class S, class VOut, int N>
+concept HasLanePatchConstantStage =
+    HasTessellation<S, VOut> && LanesOf<RebindLanes<VOut, Lanes<N>>, VOut, N> &&
+    requires(const S& s, const InputPatch<RebindLanes<VOut, Lanes<N>>, S::input_control_points>& in) {
+        { s.patch_constants(in) } -> LanesOf<typename TessellationTypes<S, VOut>::Constants, N>;
+    };
+
 /// The vertex stage: out[i] = shader.vertex(vertices[shade[i]]), in parallel pieces, N vertices
 /// a call where the shader has a lane vertex stage and `width` is not one (the same bits as one
 /// at a time: every lane computes what the one-lane call computes, in the same order).
@@ -250,6 +260,38 @@ void run_domain_stage(LaneWidth width, const Shader& shader,
     }
 }
 
+/// The patch-constant stage of `count` patches: out[p] = shader.patch_constants(patch p), whose
+/// control point i is point(p, i) (a const VOut&), N patches a call where the shader has a lane
+/// patch-constant stage and `width` is not one (the same bits as one at a time).
+template <class Shader, class VOut, class Point>
+void run_patch_constant_stage(LaneWidth width, const Shader& shader, std::size_t count, const Point& point,
+                              typename TessellationTypes<Shader, VOut>::Constants* out) {
+    using TT = TessellationTypes<Shader, VOut>;
+    constexpr int points = Shader::input_control_points;
+    if constexpr (HasLanePatchConstantStage<Shader, VOut, 4> && HasLanePatchConstantStage<Shader, VOut, 8> &&
+                  HasLanePatchConstantStage<Shader, VOut, 16>) {
+        if (width != LaneWidth::one) {
+            return run_on_lanes(width, [&]<int N>() {
+                InputPatch<RebindLanes<VOut, Lanes<N>>, points> in;
+                for (std::size_t first = 0; first < count; first += std::size_t(N)) {
+                    const int lanes = int(std::min<std::size_t>(std::size_t(N), count - first));
+                    for (int i = 0; i < points; ++i) {
+                        in[std::size_t(i)] = gather_lanes<N, VOut>(lanes, [&](int lane) -> const VOut& {
+                            return point(first + std::size_t(lane), i);
+                        });
+                    }
+                    scatter_lanes<N, typename TT::Constants>(shader.patch_constants(in), lanes, out + first);
+                }
+            });
+        }
+    }
+    for (std::size_t p = 0; p < count; ++p) {
+        typename TT::Input in;
+        for (int i = 0; i < points; ++i) in[std::size_t(i)] = point(p, i);
+        out[p] = shader.patch_constants(in);
+    }
+}
+
 /// Primitives [first, last) of the assembly, whose vertices the vertex stage shaded into
 /// `shaded`: tessellated (hull, patch constants, tessellator, domain) where the shader has those
 /// stages, through its geometry stage where it has one, then clipped and set up into `chunk`.
@@ -301,14 +343,20 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
     if constexpr (HasTessellation<Shader, VOut>) {
         using TT = TessellationTypes<Shader, VOut>;
         using DOut = typename TT::DomainOut;
+        const auto control_point = [&](std::size_t p, int i) -> const VOut& {
+            return shaded[assembly.primitives[p * per + std::size_t(i)]];
+        };
+        // The chunk's patch constants first, N patches a call.
+        auto* const all_constants = scratch_array<typename TT::Constants>(scratch.constants, last - first);
+        run_patch_constant_stage<Shader, VOut>(
+            lanes, shader, last - first, [&](std::size_t p, int i) -> const VOut& { return control_point(first + p, i); },
+            all_constants);
         for (std::size_t p = first; p < last; ++p) {
             typename TT::Input in;
-            for (int i = 0; i < Shader::input_control_points; ++i) {
-                in[std::size_t(i)] = shaded[assembly.primitives[p * per + std::size_t(i)]];
-            }
+            for (int i = 0; i < Shader::input_control_points; ++i) in[std::size_t(i)] = control_point(p, i);
             typename TT::Output out;
             for (int i = 0; i < Shader::output_control_points; ++i) out[std::size_t(i)] = shader.hull(in, i);
-            const auto constants = shader.patch_constants(in);
+            const auto& constants = all_constants[p - first];
             const std::span<const float> edges(constants.edges);
             std::span<const float> inside;
             if constexpr (requires { constants.inside; }) inside = std::span<const float>(constants.inside);

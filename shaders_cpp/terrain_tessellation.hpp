@@ -54,11 +54,13 @@ struct TessellationBuffer {
     float far_factor = 2.0f;          ///< the factor at or beyond it
 };
 
-/// SV_TessFactor and SV_InsideTessFactor of a quad patch.
-struct TessellationFactors {
-    float edges[4];   ///< SV_TessFactor in D3D11's order: u = 0, v = 0, u = 1, v = 1
-    float inside[2];  ///< SV_InsideTessFactor along u and v
+/// SV_TessFactor and SV_InsideTessFactor of a quad patch, over the lane type F.
+template <class F>
+struct TessellationFactorsT {
+    F edges[4];   ///< SV_TessFactor in D3D11's order: u = 0, v = 0, u = 1, v = 1
+    F inside[2];  ///< SV_InsideTessFactor along u and v
 };
+using TessellationFactors = TessellationFactorsT<float>;  ///< one patch
 
 /// A point of the displaced surface, before a shader picks what its next stage needs, over the
 /// lane type F.
@@ -105,67 +107,78 @@ struct TerrainTessellation {
     /// The hull shader, per control point: passes the patch through.
     ControlPoint hull(const InputPatch& patch, int id) const { return patch[std::size_t(id)]; }
 
-    /// The hull shader's patch-constant function: each edge's and the centre's factor from its
-    /// distance to the camera; all 0 (the tessellator culls the patch) outside the frustum.
-    TessellationFactors patch_constants(const InputPatch& patch) const {
+    /// The hull shader's patch-constant function (one patch or N): each edge's and the centre's
+    /// factor from its distance to the camera; all 0 (the tessellator culls the patch) outside
+    /// the frustum.
+    template <class F>
+    TessellationFactorsT<F> patch_constants(const pipeline::InputPatch<VertexInT<F>, 4>& patch) const {
+        using Vec2 = pipeline::Vec2<F>;
+        using Vec3 = pipeline::Vec3<F>;
         // (Ours, not the seed's) a patch whose raised box lies wholly outside the pass's
         // frustum gets outer factor 0: the tessellator culls it.
-        if (outside_frustum(patch)) return {{0.0f, 0.0f, 0.0f, 0.0f}, {0.0f, 0.0f}};
+        const pipeline::Mask<F> culled = outside_frustum(patch);
+        if (pipeline::all(culled)) return {{F(0.0f), F(0.0f), F(0.0f), F(0.0f)}, {F(0.0f), F(0.0f)}};
 
         // "Finds the position of the edges by averaging the position of the two adjacent
         // vertices and the position of the centre by averaging the position of two opposite
         // corners", each with its texture coordinate averaged likewise.
-        const auto mid = [&](int a, int b) {
-            const ControlPoint& p = patch[std::size_t(a)];
-            const ControlPoint& q = patch[std::size_t(b)];
-            return std::pair{(p.position + q.position) * 0.5f, (p.tex + q.tex) * 0.5f};
+        const auto factor_between = [&](int a, int b) {
+            const VertexInT<F>& p = patch[std::size_t(a)];
+            const VertexInT<F>& q = patch[std::size_t(b)];
+            const F f = factor_at<F>(Vec3((p.position + q.position) * 0.5f), Vec2((p.tex + q.tex) * 0.5f));
+            return pipeline::select(culled, F(0.0f), f);
         };
         // D3D11's edge order: [0] u = 0 (c0-c3), [1] v = 0 (c0-c1), [2] u = 1 (c1-c2), [3] v = 1 (c3-c2).
-        const auto [e0, t0] = mid(0, 3);
-        const auto [e1, t1] = mid(0, 1);
-        const auto [e2, t2] = mid(1, 2);
-        const auto [e3, t3] = mid(3, 2);
-        const auto [centre, tc] = mid(0, 2);
-        TessellationFactors f;
-        f.edges[0] = factor_at(e0, t0);
-        f.edges[1] = factor_at(e1, t1);
-        f.edges[2] = factor_at(e2, t2);
-        f.edges[3] = factor_at(e3, t3);
-        f.inside[0] = f.inside[1] = factor_at(centre, tc);
+        TessellationFactorsT<F> f;
+        f.edges[0] = factor_between(0, 3);
+        f.edges[1] = factor_between(0, 1);
+        f.edges[2] = factor_between(1, 2);
+        f.edges[3] = factor_between(3, 2);
+        f.inside[0] = f.inside[1] = factor_between(0, 2);
         return f;
     }
 
-    /// The hull's rule for one point: "Samples the heightmap and offsets the edges and centre
-    /// by its colour", then "checks the distance ... to the camera and if it is less than ten,
-    /// increases the tessellation factor". The point is taken to world space first.
-    float factor_at(glm::vec3 position, glm::vec2 uv) const {
+    /// The hull's rule for one point (or N): "Samples the heightmap and offsets the edges and
+    /// centre by its colour", then "checks the distance ... to the camera and if it is less than
+    /// ten, increases the tessellation factor". The point is taken to world space first.
+    template <class F>
+    F factor_at(pipeline::Vec3<F> position, const pipeline::Vec2<F>& uv) const {
+        using Vec3 = pipeline::Vec3<F>;
+        using namespace pipeline::hlsl;
         position.y += heightmap.height(uv);
-        const glm::vec3 world = glm::vec3(matrices.world * glm::vec4(position, 1.0f));
-        return pipeline::distance(world, tessellation.camera_position) < tessellation.distance
-                   ? tessellation.near_factor
-                   : tessellation.far_factor;
+        const Vec3 world = pipeline::xyz(matrices.world * point4(position));
+        // glm::distance(world, camera): length(camera - world).
+        return pipeline::select(length(Vec3(tessellation.camera_position) - world) < tessellation.distance,
+                                F(tessellation.near_factor), F(tessellation.far_factor));
     }
 
-    /// True when the patch's box (x, z from its corners, y from the lowest corner to the
-    /// highest corner plus the height scale) has all 8 corners outside one plane of the pass's
-    /// clip volume (-w <= x <= w, -w <= y <= w, 0 <= z <= w).
-    bool outside_frustum(const InputPatch& patch) const {
-        glm::vec3 lo = patch[0].position, hi = patch[0].position;
+    /// True (per lane) when the patch's box (x, z from its corners, y from the lowest corner to
+    /// the highest corner plus the height scale) has all 8 corners outside one plane of the
+    /// pass's clip volume (-w <= x <= w, -w <= y <= w, 0 <= z <= w).
+    template <class F>
+    pipeline::Mask<F> outside_frustum(const pipeline::InputPatch<VertexInT<F>, 4>& patch) const {
+        using Vec3 = pipeline::Vec3<F>;
+        using Vec4 = pipeline::Vec4<F>;
+        // glm::min and glm::max per component: (b < a) ? b : a, (a < b) ? b : a.
+        Vec3 lo = patch[0].position, hi = patch[0].position;
         for (int i = 1; i < 4; ++i) {
-            lo = glm::min(lo, patch[std::size_t(i)].position);
-            hi = glm::max(hi, patch[std::size_t(i)].position);
+            const Vec3& p = patch[std::size_t(i)].position;
+            for (int k = 0; k < 3; ++k) {
+                lo[k] = pipeline::select(p[k] < lo[k], p[k], lo[k]);
+                hi[k] = pipeline::select(hi[k] < p[k], p[k], hi[k]);
+            }
         }
         hi.y += heightmap.scale > 0.0f ? heightmap.scale : 0.0f;
         lo.y += heightmap.scale < 0.0f ? heightmap.scale : 0.0f;
         const glm::mat4 to_clip = matrices.projection * matrices.view * matrices.world;
-        unsigned outside_all = 0x3F;  // bit per plane: every corner so far is outside it
+        // Per plane: every corner so far is outside it.
+        pipeline::Mask<F> outside[6];
         for (int i = 0; i < 8; ++i) {
-            const glm::vec4 c = to_clip * glm::vec4((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z, 1.0f);
-            const unsigned outside = (c.x < -c.w ? 1u : 0u) | (c.x > c.w ? 2u : 0u) | (c.y < -c.w ? 4u : 0u) |
-                                     (c.y > c.w ? 8u : 0u) | (c.z < 0.0f ? 16u : 0u) | (c.z > c.w ? 32u : 0u);
-            outside_all &= outside;
+            const Vec4 c = to_clip * Vec4((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z, F(1.0f));
+            const pipeline::Mask<F> corner[6] = {c.x < -c.w, c.x > c.w, c.y < -c.w, c.y > c.w, c.z < 0.0f, c.z > c.w};
+            for (int k = 0; k < 6; ++k) outside[k] = i == 0 ? corner[k] : pipeline::Mask<F>(outside[k] & corner[k]);
         }
-        return outside_all != 0;
+        return pipeline::Mask<F>(outside[0] | outside[1] | outside[2] | outside[3] | outside[4] | outside[5]);
     }
 
     /// The domain shader, the part both shaders share: the displaced world and clip positions,

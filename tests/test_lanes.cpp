@@ -19,6 +19,7 @@
 #include "pipeline/pipeline.hpp"
 #include "pipeline/texture.hpp"
 #include "raster/thread_pool.hpp"
+#include "scene/camera.hpp"
 #include "scene/frame.hpp"
 #include "scene/meshes.hpp"
 #include "scene/surface_image.hpp"
@@ -465,6 +466,14 @@ TEMPLATE_TEST_CASE_SIG("The depth, snow, light, shadow and terrain shaders on la
     CHECK(snow_kept < snow_lanes);
 }
 
+/// An R8 heightmap of width x height values from f, a different one per texel.
+raster::Surface random_heightmap(int width, int height, Floats& f) {
+    raster::Surface heights(width, height, raster::Format::R8_UNORM);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) heights.store(x, y, glm::vec4(f.next(0.0f, 1.0f)));
+    return heights;
+}
+
 /// The domain stage of `shader` over `points` on `width` lanes, byte-compared with one-lane
 /// calls on the same points.
 template <class Shader>
@@ -488,10 +497,8 @@ TEMPLATE_TEST_CASE_SIG("The terrain's domain stages on lanes match their one-lan
                        "[lanes][shaders][tessellation]", ((int N), N), 4, 8, 16) {
     const auto width = pipeline::LaneWidth(N);
     // A heightmap of values that differ per texel, read bilinearly at level 0 between texels.
-    raster::Surface heights(37, 23, raster::Format::R8_UNORM);
     Floats f;
-    for (int y = 0; y < heights.height(); ++y)
-        for (int x = 0; x < heights.width(); ++x) heights.store(x, y, glm::vec4(f.next(0.0f, 1.0f)));
+    const raster::Surface heights = random_heightmap(37, 23, f);
     shaders::TessellationQuadShader terrain;
     terrain.heightmap.texture = heights;
     terrain.heightmap.scale = 3.5f;
@@ -523,6 +530,64 @@ TEMPLATE_TEST_CASE_SIG("The terrain's domain stages on lanes match their one-lan
         check_domain_lanes(terrain, width, factors, patch, points);
         check_domain_lanes(depth, width, factors, patch, points);
     }
+}
+
+TEMPLATE_TEST_CASE_SIG("The terrain's patch-constant stage on lanes matches its one-lane calls, culled lanes included",
+                       "[lanes][shaders][tessellation]", ((int N), N), 4, 8, 16) {
+    const auto width = pipeline::LaneWidth(N);
+    Floats f;
+    const raster::Surface heights = random_heightmap(19, 11, f);
+    shaders::TessellationQuadShader terrain;
+    terrain.heightmap.texture = heights;
+    const scene::Camera camera;  // (0, 6, -10) looking down 15 degrees towards +z
+    terrain.matrices.view = camera.view();
+    terrain.matrices.projection = camera.projection();
+    terrain.tessellation.camera_position = camera.position();
+    using Patch = shaders::TerrainTessellation::InputPatch;
+    using Factors = shaders::TessellationFactors;
+    // Unit patches across and around the view: in front (near and far factors), behind the
+    // camera, beyond the sides and the far plane (culled), with uneven texture coordinates.
+    int made = 0;
+    const auto random_patch = [&] {
+        const bool close = ++made % 5 == 0;  // one in five within reach of the near factor
+        const float x0 = close ? f.next(-5.0f, 5.0f) : f.next(-70.0f, 70.0f);
+        const float z0 = close ? f.next(-12.0f, 0.0f) : f.next(-40.0f, 130.0f);
+        const glm::vec2 t0(f.next(0.0f, 1.0f), f.next(0.0f, 1.0f));
+        Patch p;
+        for (std::size_t c = 0; c < 4; ++c) {
+            const float u = c == 1 || c == 2 ? 1.0f : 0.0f, v = c >= 2 ? 1.0f : 0.0f;
+            p[c] = {glm::vec3(x0 + u, f.next(-2.0f, 2.0f), z0 + v), t0 + glm::vec2(u, v) * 0.05f, glm::vec3(0, 1, 0)};
+        }
+        return p;
+    };
+    int culled = 0, near = 0, far = 0;
+    for (const int count : {1, N - 1, N, N + 3, 3 * N + 5, 40 * N}) {
+        std::vector<Patch> patches;
+        for (int i = 0; i < count; ++i) patches.push_back(random_patch());
+        if (patches.empty()) continue;
+        std::vector<Factors> wide(patches.size() + 1);
+        std::memset(static_cast<void*>(wide.data()), 0x5a, wide.size() * sizeof(Factors));
+        pipeline::run_patch_constant_stage<shaders::TessellationQuadShader, shaders::VertexIn>(
+            width, terrain, patches.size(), [&](std::size_t p, int i) -> const shaders::VertexIn& { return patches[p][std::size_t(i)]; },
+            wide.data());
+        int mismatches = 0;
+        for (std::size_t i = 0; i < patches.size(); ++i) {
+            const Factors one = terrain.patch_constants(patches[i]);
+            mismatches += std::memcmp(&one, &wide[i], sizeof one) != 0;
+            culled += one.edges[0] == 0.0f;
+            near += one.inside[0] == terrain.tessellation.near_factor;
+            far += one.inside[0] == terrain.tessellation.far_factor;
+        }
+        INFO(count << " patches, lanes " << N);
+        CHECK(mismatches == 0);
+        // The last batch's padding lanes are not stored.
+        const std::vector<unsigned char> untouched(sizeof(Factors), 0x5a);
+        CHECK(std::memcmp(&wide[patches.size()], untouched.data(), sizeof(Factors)) == 0);
+    }
+    // Every kind of patch was met.
+    CHECK(culled > 0);
+    CHECK(near > 0);
+    CHECK(far > 0);
 }
 
 /// The vertex stage of `shader` over vertices[shade[i]] on `width` lanes (2 threads, pieces of
