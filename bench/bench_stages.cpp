@@ -13,7 +13,8 @@
 //   carrying `attributes` floats each (0: the shadow pass; 18: the terrain's pixel input);
 // - BM_TriangleSetupBatch: the same through raster::SetupBuffer::add_triangles, eight at a time;
 // - BM_ClipAndSetup: the same triangles from clip space through pipeline::clip_and_setup
-//   (clip tests, divide by w, viewport, setup), as the front end runs it per primitive;
+//   (clip tests, divide by w, viewport, setup; prepared:0), or through
+//   pipeline::clip_and_setup_triangle (prepared:1), as the front end runs a triangle one at a time;
 // - BM_Binning: set-up primitives per second sorted into the default tiles (raster::TileBins).
 // Release builds only.
 #include <benchmark/benchmark.h>
@@ -178,14 +179,19 @@ struct SetupInput {
     const float* vertex(int triangle, int k) const {
         return clip.data() + (std::size_t(triangle) * 3 + std::size_t(k)) * std::size_t(stride);
     }
-    /// Every triangle through clip_and_setup into `buffer`, as the front end runs it.
-    void clip_and_setup_all(raster::ClipBuffer& scratch, raster::SetupBuffer& buffer) const {
+    /// Every triangle through clip_and_setup into `buffer` (`prepared`: through
+    /// clip_and_setup_triangle, as the front end runs a triangle now).
+    void clip_and_setup_all(raster::ClipBuffer& scratch, raster::SetupBuffer& buffer, bool prepared) const {
         const raster::GuardBand band = raster::guard_band(viewport);
         pipeline::FrontEndCounters counters;
         buffer.reset(attributes, target, state);
         for (int t = 0; t < triangle_count; ++t) {
             const float* const v[3] = {vertex(t, 0), vertex(t, 1), vertex(t, 2)};
-            pipeline::clip_and_setup(v, stride, std::uint32_t(t), viewport, band, scratch, buffer, counters);
+            if (prepared) {
+                pipeline::clip_and_setup_triangle(v, stride, std::uint32_t(t), viewport, band, scratch, buffer, counters);
+            } else {
+                pipeline::clip_and_setup(v, stride, std::uint32_t(t), viewport, band, scratch, buffer, counters);
+            }
         }
     }
 };
@@ -255,26 +261,23 @@ void BM_TriangleSetupBatch(benchmark::State& st) {
 }
 BENCHMARK(BM_TriangleSetupBatch)->Arg(0)->Arg(18)->ArgName("attributes")->Unit(benchmark::kMillisecond);
 
-/// args: attributes.
+/// args: attributes, prepared (0 clip_and_setup, 1 clip_and_setup_triangle).
 void BM_ClipAndSetup(benchmark::State& st) {
     const SetupInput in(int(st.range(0)));
     raster::ClipBuffer scratch;
     raster::SetupBuffer buffer;
-    in.clip_and_setup_all(scratch, buffer);  // warm-up
-    for (auto _ : st) {
-        in.clip_and_setup_all(scratch, buffer);
-        benchmark::DoNotOptimize(buffer.primitives().data());
-    }
-    st.SetItemsProcessed(std::int64_t(st.iterations()) * triangle_count);
-    st.counters["set_up"] = double(buffer.stats().triangles);
+    time_setup(st, buffer, [&] { in.clip_and_setup_all(scratch, buffer, st.range(1) == 1); });
 }
-BENCHMARK(BM_ClipAndSetup)->Arg(0)->Arg(18)->ArgName("attributes")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClipAndSetup)
+    ->ArgsProduct({{0, 18}, {0, 1}})
+    ->ArgNames({"attributes", "prepared"})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Binning(benchmark::State& st) {
     const SetupInput in(0);
     raster::ClipBuffer scratch;
     raster::SetupBuffer buffer;
-    in.clip_and_setup_all(scratch, buffer);
+    in.clip_and_setup_all(scratch, buffer, false);
     raster::TileBins bins;
     bins.bin(buffer, width, height);  // warm-up: the bins at their steady size
     for (auto _ : st) {

@@ -49,6 +49,16 @@ void clip_and_setup_prepared(const float* const (&vertices)[3], const PreparedVe
     clip_and_setup(std::span<const float* const>(vertices), stride, primitive_id, viewport, band, scratch, out, counters);
 }
 
+void clip_and_setup_triangle(const float* const (&vertices)[3], int stride, std::uint32_t primitive_id,
+                             const raster::Viewport& viewport, const raster::GuardBand& band,
+                             raster::ClipBuffer& scratch, raster::SetupBuffer& out, FrontEndCounters& counters) {
+    const PreparedVertex prepared[3] = {prepare_vertex(vertices[0], viewport, band),
+                                        prepare_vertex(vertices[1], viewport, band),
+                                        prepare_vertex(vertices[2], viewport, band)};
+    const PreparedVertex* const ready[3] = {&prepared[0], &prepared[1], &prepared[2]};
+    clip_and_setup_prepared(vertices, ready, stride, primitive_id, viewport, band, scratch, out, counters);
+}
+
 void clip_and_setup(std::span<const float* const> vertices, int stride, std::uint32_t primitive_id,
                     const raster::Viewport& viewport, const raster::GuardBand& band, raster::ClipBuffer& scratch,
                     raster::SetupBuffer& out, FrontEndCounters& counters) {

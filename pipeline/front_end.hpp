@@ -61,6 +61,12 @@ void clip_and_setup_prepared(const float* const (&vertices)[3], const PreparedVe
                              const raster::GuardBand& band, raster::ClipBuffer& scratch, raster::SetupBuffer& out,
                              FrontEndCounters& counters);
 
+/// clip_and_setup for one triangle by way of prepare_vertex and clip_and_setup_prepared: a
+/// triangle no plane cuts (nearly all) is set up without the clipper's pass. The same primitives.
+void clip_and_setup_triangle(const float* const (&vertices)[3], int stride, std::uint32_t primitive_id,
+                             const raster::Viewport& viewport, const raster::GuardBand& band,
+                             raster::ClipBuffer& scratch, raster::SetupBuffer& out, FrontEndCounters& counters);
+
 /// Vertices per piece of the parallel vertex stage.
 inline constexpr std::size_t vertices_per_chunk = 1024;
 /// Primitives per front-end chunk: fixed, so that the work split never depends on the threads.
@@ -309,6 +315,11 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
     const auto rasterize_primitive = [&](const Last* const* corners, int k, std::uint32_t id) {
         const float* floats[3];
         for (int i = 0; i < k; ++i) floats[i] = reinterpret_cast<const float*>(corners[i]);
+        if (k == 3) {
+            const float* const triangle[3] = {floats[0], floats[1], floats[2]};
+            return clip_and_setup_triangle(triangle, stride, id, viewport, band, scratch.clip, chunk.primitives,
+                                           chunk.counters);
+        }
         clip_and_setup(std::span<const float* const>(floats, std::size_t(k)), stride, id, viewport, band, scratch.clip,
                        chunk.primitives, chunk.counters);
     };

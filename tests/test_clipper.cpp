@@ -154,7 +154,8 @@ TEST_CASE("NaN or infinite positions drop the primitive", "[clip]") {
     }
 }
 
-TEST_CASE("clip_and_setup_prepared sets up what clip_and_setup sets up, counters included", "[clipper]") {
+TEST_CASE("clip_and_setup_prepared and clip_and_setup_triangle set up what clip_and_setup sets up, counters included",
+          "[clipper]") {
     // Clip-space triangles of 4 + 2 floats sharing a pool of vertices: inside, past each plane
     // (the guard band's too), behind the camera, at w = 0, and NaN or infinite.
     const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
@@ -169,10 +170,11 @@ TEST_CASE("clip_and_setup_prepared sets up what clip_and_setup sets up, counters
     const raster::GuardBand band = raster::guard_band(viewport);
     raster::RasterizerState state;
     state.cull = raster::CullMode::None;
-    raster::SetupBuffer plain, prepared;
+    raster::SetupBuffer plain, prepared, triangle;
     plain.reset(2, raster::viewport_rect(viewport, 64, 48), state);
     prepared.reset(2, raster::viewport_rect(viewport, 64, 48), state);
-    pipeline::FrontEndCounters plain_counts, prepared_counts;
+    triangle.reset(2, raster::viewport_rect(viewport, 64, 48), state);
+    pipeline::FrontEndCounters plain_counts, prepared_counts, triangle_counts;
     raster::ClipBuffer scratch;
     std::vector<pipeline::PreparedVertex> ready;
     for (const auto& v : pool) ready.push_back(pipeline::prepare_vertex(v.data(), viewport, band));
@@ -191,25 +193,30 @@ TEST_CASE("clip_and_setup_prepared sets up what clip_and_setup sets up, counters
                                          plain_counts);
                 pipeline::clip_and_setup_prepared(corners, prepared_corners, 6, id, viewport, band, scratch, prepared,
                                                   prepared_counts);
+                pipeline::clip_and_setup_triangle(corners, 6, id, viewport, band, scratch, triangle, triangle_counts);
                 ++id;
             }
         }
     }
-    CHECK(plain_counts.non_finite == prepared_counts.non_finite);
-    CHECK(plain_counts.clipped_away == prepared_counts.clipped_away);
     CHECK(plain_counts.non_finite > 0);
     CHECK(plain_counts.clipped_away > 0);
-    REQUIRE(plain.primitives().size() == prepared.primitives().size());
     REQUIRE(plain.primitives().size() > 100);
-    CHECK(plain.stats().culled == prepared.stats().culled);
-    for (std::size_t p = 0; p < plain.primitives().size(); ++p) {
-        const raster::PrimitiveSetup& a = plain.primitives()[p];
-        const raster::PrimitiveSetup& b = prepared.primitives()[p];
-        INFO("primitive " << p << ", id " << a.primitive_id);
-        CHECK(a.primitive_id == b.primitive_id);
-        CHECK((a.a == b.a && a.b == b.b && a.c == b.c && a.threshold == b.threshold));
-        CHECK((a.bounds.left == b.bounds.left && a.bounds.top == b.bounds.top && a.bounds.right == b.bounds.right &&
-               a.bounds.bottom == b.bounds.bottom));
-        CHECK(std::memcmp(plain.planes(a), prepared.planes(b), sizeof(float) * 3 * (2 + 2)) == 0);
-    }
+    const auto check_same = [&](const raster::SetupBuffer& other, const pipeline::FrontEndCounters& counts) {
+        CHECK(plain_counts.non_finite == counts.non_finite);
+        CHECK(plain_counts.clipped_away == counts.clipped_away);
+        REQUIRE(plain.primitives().size() == other.primitives().size());
+        CHECK(plain.stats().culled == other.stats().culled);
+        for (std::size_t p = 0; p < plain.primitives().size(); ++p) {
+            const raster::PrimitiveSetup& a = plain.primitives()[p];
+            const raster::PrimitiveSetup& b = other.primitives()[p];
+            INFO("primitive " << p << ", id " << a.primitive_id);
+            CHECK(a.primitive_id == b.primitive_id);
+            CHECK((a.a == b.a && a.b == b.b && a.c == b.c && a.threshold == b.threshold));
+            CHECK((a.bounds.left == b.bounds.left && a.bounds.top == b.bounds.top && a.bounds.right == b.bounds.right &&
+                   a.bounds.bottom == b.bounds.bottom));
+            CHECK(std::memcmp(plain.planes(a), other.planes(b), sizeof(float) * 3 * (2 + 2)) == 0);
+        }
+    };
+    check_same(prepared, prepared_counts);
+    check_same(triangle, triangle_counts);
 }
