@@ -84,6 +84,37 @@ struct SamplerState {
     constexpr bool is_comparison() const { return filter_is_comparison(filter); }
 };
 
+/// A sampler whose filter and address modes are fixed at compile time: a shader's own sampler
+/// (HLSL's sampler declared with its state), as the blurs' point / clamp and the terrain's
+/// trilinear / wrap. The N-lane sampling functions take their kernel from its type, with no
+/// run-time test of filter or address mode; the rest of D3D11_SAMPLER_DESC (bias, LOD clamps,
+/// comparison function, border) is data, as in SamplerState. It converts to the SamplerState it
+/// stands for, which the one-lane calls and validate() take: the same bits either way.
+template <Filter F, TextureAddressMode U, TextureAddressMode V = U>
+struct FixedSampler {
+    static constexpr Filter filter = F;                ///< the template argument
+    static constexpr TextureAddressMode address_u = U;  ///< the template argument
+    static constexpr TextureAddressMode address_v = V;  ///< the template argument
+    float mip_lod_bias = 0.0f;  ///< as SamplerState::mip_lod_bias
+    ComparisonFunc comparison_func = ComparisonFunc::Never;  ///< as SamplerState::comparison_func
+    glm::vec4 border_color{1.0f, 1.0f, 1.0f, 1.0f};  ///< as SamplerState::border_color
+    float min_lod = -FLT_MAX;  ///< as SamplerState::min_lod
+    float max_lod = FLT_MAX;   ///< as SamplerState::max_lod
+
+    /// The same state with the filter and address modes as data.
+    constexpr SamplerState state() const {
+        return SamplerState{F, U, V, mip_lod_bias, comparison_func, border_color, min_lod, max_lod};
+    }
+    /// state(): a FixedSampler goes wherever a SamplerState does.
+    constexpr operator SamplerState() const { return state(); }
+    /// True for a comparison sampler (SamplerComparisonState).
+    static constexpr bool is_comparison() { return filter_is_comparison(F); }
+    /// `s` with its filter and address modes taken as this type's (the caller has checked them).
+    static constexpr FixedSampler from(const SamplerState& s) {
+        return FixedSampler{s.mip_lod_bias, s.comparison_func, s.border_color, s.min_lod, s.max_lod};
+    }
+};
+
 /// Throws std::invalid_argument naming the bad member and value: an enum value outside its
 /// enumeration, a NaN MinLOD or MaxLOD, a MipLODBias outside [-16, 15.99]. The sampling
 /// functions do not validate (they run per pixel); call this before a draw starts.

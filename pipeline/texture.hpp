@@ -122,6 +122,24 @@ public:
     Lanes<N> SampleCmpLevelZero(const SamplerState& sampler, const LaneVec<2, Lanes<N>>& uv, Lanes<N> compare_value,
                                 LaneMask<N> active) const noexcept;
 
+    /// SampleLevel for N lanes through a FixedSampler: the kernel is its type's, with no test of
+    /// filter or address mode (both axes Clamp or both Wrap; level 0 magnified, or the only
+    /// level, point or bilinear). Elsewhere (other address modes, a chain minified) as the
+    /// SamplerState form, out of line. The same bits as N one-lane calls.
+    template <Filter F, TextureAddressMode U, TextureAddressMode V, int N>
+    LaneVec<4, Lanes<N>> SampleLevel(const FixedSampler<F, U, V>& sampler, const LaneVec<2, Lanes<N>>& uv,
+                                     float lod) const noexcept;
+    /// Sample for N lanes through a FixedSampler: as SampleLevel's, and a trilinear filter of an
+    /// R8G8B8A8_UNORM chain, by the type's kernel.
+    template <Filter F, TextureAddressMode U, TextureAddressMode V, int N>
+    LaneVec<4, Lanes<N>> Sample(const FixedSampler<F, U, V>& sampler, const LaneVec<2, Lanes<N>>& uv,
+                                const LaneVec<2, Lanes<N>>& ddx_uv, const LaneVec<2, Lanes<N>>& ddy_uv) const noexcept;
+    /// SampleCmpLevelZero for N lanes through a FixedSampler: both axes Clamp, a float level 0,
+    /// point or linear (PCF) by the type's kernel; elsewhere as the SamplerState form, out of line.
+    template <Filter F, TextureAddressMode U, TextureAddressMode V, int N>
+    Lanes<N> SampleCmpLevelZero(const FixedSampler<F, U, V>& sampler, const LaneVec<2, Lanes<N>>& uv,
+                                Lanes<N> compare_value, LaneMask<N> active) const noexcept;
+
     /// HLSL CalculateLevelOfDetail with explicit derivatives: the LOD after bias and the
     /// sampler's clamps, then clamped to [0, mip_levels - 1]. 0 when nothing is bound.
     float CalculateLevelOfDetail(const SamplerState& sampler, glm::vec2 ddx_uv, glm::vec2 ddy_uv) const noexcept;
@@ -661,9 +679,9 @@ inline LaneVec<4, Lanes<N>> bilinear_samples(const raster::Surface& level, const
 /// operations in the same order, so the same bits). Point: the compare of texel floor(u size);
 /// linear: the bilinear-weighted compares of the 2 x 2 texels of s = u size - 0.5. Every lane's
 /// texels are inside the level (the clamp), whatever its coordinates.
-template <int N>
+template <bool Linear, int N>
 inline Lanes<N> compare_samples_clamp(const raster::Surface& level, const LaneVec<2, Lanes<N>>& uv, Lanes<N> reference,
-                                      ComparisonFunc func, bool linear) noexcept {
+                                      ComparisonFunc func) noexcept {
     using F = Lanes<N>;
     using Ints = typename LaneMask<N>::Vector;
     const int width = level.width(), height = level.height();
@@ -671,7 +689,7 @@ inline Lanes<N> compare_samples_clamp(const raster::Surface& level, const LaneVe
         const F texel = gather_texels<N>(level, index).x;
         return select(LaneMask<N>::from_bits(compare_bits(func, reference, texel)), F(1.0f), F(0.0f));
     };
-    if (!linear) {
+    if constexpr (!Linear) {
         return compare_at(point_texels<TextureAddressMode::Clamp>(uv.y, height) * width +
                           point_texels<TextureAddressMode::Clamp>(uv.x, width));
     }
@@ -861,7 +879,9 @@ inline Lanes<N> TextureMethods<Derived>::SampleCmpLevelZero(const SamplerState& 
         // Level 0 alone (sample_at_lod): magnified, or the only level. Float formats compare
         // the reference unquantized.
         const bool linear = magnify ? filter_mag_linear(sampler.filter) : filter_min_linear(sampler.filter);
-        const Lanes<N> out = compare_samples_clamp<N>(tex.levels()[0], uv, compare_value, sampler.comparison_func, linear);
+        const raster::Surface& level0 = tex.levels()[0];
+        const Lanes<N> out = linear ? compare_samples_clamp<true, N>(level0, uv, compare_value, sampler.comparison_func)
+                                    : compare_samples_clamp<false, N>(level0, uv, compare_value, sampler.comparison_func);
         return select(LaneMask<N>::from_bits(lanes), out, Lanes<N>(0.0f));
     }
     Lanes<N> out(0.0f);
@@ -869,6 +889,122 @@ inline Lanes<N> TextureMethods<Derived>::SampleCmpLevelZero(const SamplerState& 
         const int i = __builtin_ctz(m);
         out[i] = SampleCmpLevelZero(sampler, lane(uv, i), compare_value[i]);
     }
+    return out;
+}
+
+/// The SamplerState forms of the N-lane calls, not inlined: what a FixedSampler's call does
+/// outside its kernels, kept out of the pixel stage's code (which the instruction cache holds).
+template <int N>
+[[gnu::noinline]] void sample_level_out_of_line(TextureView tex, const SamplerState& ss, const LaneVec<2, Lanes<N>>& uv,
+                                                float lod, LaneVec<4, Lanes<N>>& out) noexcept {
+    out = tex.SampleLevel(ss, uv, lod);
+}
+/// Sample's SamplerState form, not inlined (sample_level_out_of_line).
+template <int N>
+[[gnu::noinline]] void sample_out_of_line(TextureView tex, const SamplerState& ss, const LaneVec<2, Lanes<N>>& uv,
+                                          const LaneVec<2, Lanes<N>>& ddx_uv, const LaneVec<2, Lanes<N>>& ddy_uv,
+                                          LaneVec<4, Lanes<N>>& out) noexcept {
+    out = tex.Sample(ss, uv, ddx_uv, ddy_uv);
+}
+/// SampleCmpLevelZero's SamplerState form, not inlined (sample_level_out_of_line).
+template <int N>
+[[gnu::noinline]] void sample_cmp_level_zero_out_of_line(TextureView tex, const SamplerState& ss,
+                                                         const LaneVec<2, Lanes<N>>& uv, const Lanes<N>& compare_value,
+                                                         const LaneMask<N>& active, Lanes<N>& out) noexcept {
+    out = tex.SampleCmpLevelZero(ss, uv, compare_value, active);
+}
+
+/// Level 0 of `tex` (bound) filtered by Filter's magnification filter for N lanes, both axes
+/// in Mode: what sample_lod gives there (the vector kernels, the same bits).
+template <Filter Filter_, TextureAddressMode Mode, int N>
+inline LaneVec<4, Lanes<N>> level0_samples(TextureView tex, const LaneVec<2, Lanes<N>>& uv) noexcept {
+    if constexpr (filter_mag_linear(Filter_)) {
+        return bilinear_samples<Mode>(tex.levels()[0], uv);
+    } else {
+        return point_samples<Mode>(tex.levels()[0], uv);
+    }
+}
+
+/// Whether a FixedSampler's kernels cover its address modes: both Clamp or both Wrap.
+template <TextureAddressMode U, TextureAddressMode V>
+inline constexpr bool fixed_kernel_modes = U == V && (U == TextureAddressMode::Clamp || U == TextureAddressMode::Wrap);
+
+template <class Derived>
+template <Filter F, TextureAddressMode U, TextureAddressMode V, int N>
+inline LaneVec<4, Lanes<N>> TextureMethods<Derived>::SampleLevel(const FixedSampler<F, U, V>& sampler,
+                                                                 const LaneVec<2, Lanes<N>>& uv,
+                                                                 float lod) const noexcept {
+    const TextureView tex = self();
+    if constexpr (fixed_kernel_modes<U, V>) {
+        // sample_lod: magnified, level 0 by the mag filter; so too when minified if the chain
+        // has one level and the min filter is the mag filter.
+        const float clamped = bias_and_clamp_lod(lod, sampler);
+        constexpr bool one_filter = filter_mag_linear(F) == filter_min_linear(F);
+        if (tex.bound() && (!(clamped > 0.0f) || (one_filter && tex.mip_levels() == 1))) {
+            return level0_samples<F, U, N>(tex, uv);
+        }
+    }
+    LaneVec<4, Lanes<N>> out;
+    sample_level_out_of_line<N>(tex, sampler, uv, lod, out);
+    return out;
+}
+
+template <class Derived>
+template <Filter F, TextureAddressMode U, TextureAddressMode V, int N>
+inline LaneVec<4, Lanes<N>> TextureMethods<Derived>::Sample(const FixedSampler<F, U, V>& sampler,
+                                                            const LaneVec<2, Lanes<N>>& uv,
+                                                            const LaneVec<2, Lanes<N>>& ddx_uv,
+                                                            const LaneVec<2, Lanes<N>>& ddy_uv) const noexcept {
+    const TextureView tex = self();
+    if constexpr (fixed_kernel_modes<U, V>) {
+        if (tex.bound()) {
+            // The SamplerState form's order: one level read the same at every LOD
+            // (lod_irrelevant), then the trilinear kernel.
+            if constexpr (filter_mag_linear(F) == filter_min_linear(F)) {
+                if (tex.mip_levels() == 1) return level0_samples<F, U, N>(tex, uv);
+            }
+            if constexpr (filter_min_linear(F) && filter_mag_linear(F) && filter_mip_linear(F)) {
+                if (tex.levels()[0].format() == raster::Format::R8G8B8A8_UNORM) {
+                    const Lanes<N> lod =
+                        bias_and_clamp_lod(lod_from_gradients(ddx_uv, ddy_uv, tex.width(), tex.height()), sampler);
+                    return trilinear_samples<U, N>(tex, uv, lod);
+                }
+            }
+        }
+    }
+    LaneVec<4, Lanes<N>> out;
+    sample_out_of_line<N>(tex, sampler, uv, ddx_uv, ddy_uv, out);
+    return out;
+}
+
+template <class Derived>
+template <Filter F, TextureAddressMode U, TextureAddressMode V, int N>
+inline Lanes<N> TextureMethods<Derived>::SampleCmpLevelZero(const FixedSampler<F, U, V>& sampler,
+                                                            const LaneVec<2, Lanes<N>>& uv, Lanes<N> compare_value,
+                                                            LaneMask<N> active) const noexcept {
+    const TextureView tex = self();
+    if constexpr (U == TextureAddressMode::Clamp && V == TextureAddressMode::Clamp) {
+        // sample_at_lod at LOD 0 after bias and clamps: level 0 alone when magnified or the
+        // only level, by the mag or the min filter; float formats compare the reference as is.
+        const float lod = bias_and_clamp_lod(0.0f, sampler);
+        const bool magnify = !(lod > 0.0f);
+        if (tex.bound() && (magnify || tex.mip_levels() == 1) &&
+            (tex.levels()[0].format() == raster::Format::R32_FLOAT ||
+             tex.levels()[0].format() == raster::Format::D32_FLOAT)) {
+            const raster::Surface& level0 = tex.levels()[0];
+            const ComparisonFunc func = sampler.comparison_func;
+            Lanes<N> out;
+            if constexpr (filter_mag_linear(F) == filter_min_linear(F)) {
+                out = compare_samples_clamp<filter_mag_linear(F), N>(level0, uv, compare_value, func);
+            } else {
+                out = magnify ? compare_samples_clamp<filter_mag_linear(F), N>(level0, uv, compare_value, func)
+                              : compare_samples_clamp<filter_min_linear(F), N>(level0, uv, compare_value, func);
+            }
+            return select(LaneMask<N>::from_bits(active.bits() & live_lanes), out, Lanes<N>(0.0f));
+        }
+    }
+    Lanes<N> out;
+    sample_cmp_level_zero_out_of_line<N>(tex, sampler, uv, compare_value, active, out);
     return out;
 }
 

@@ -66,8 +66,9 @@ struct BlurShader {
     ScreenSizeBuffer screen;          ///< "Screen width" (or height): the texel size
     pipeline::TextureView texture;    ///< the scene (or the horizontal blur's result)
     pipeline::TextureView depth_map;  ///< the depth pass: z / w in x
-    /// Point, clamp: each tap reads one whole texel, taps past the edge read the edge texel.
-    pipeline::SamplerState sampler = point_clamp_sampler();
+    /// Point, clamp, fixed at compile time: each tap reads one whole texel, taps past the edge
+    /// read the edge texel.
+    PointClampSampler sampler;
     float depth_threshold = 0.95f;    ///< a centre depth below this keeps its own colour (docs/scene.md)
 
     /// The vertex shader: the clip position and the taps tex + k / screen_size, k = -4 .. 4.

@@ -121,10 +121,15 @@ F point_light_attenuation(const glm::vec3& a, F d) {
 
 // Samplers of docs/scene.md.
 
+/// Render textures' sampler, fixed at compile time (pipeline::FixedSampler): point sampling,
+/// clamp addressing (taps beyond the frame's edge give the edge texel).
+using PointClampSampler = pipeline::FixedSampler<pipeline::Filter::Point, pipeline::TextureAddressMode::Clamp>;
+/// The trilinear sampler with `Address` on both axes, fixed at compile time.
+template <pipeline::TextureAddressMode Address>
+using TrilinearSampler = pipeline::FixedSampler<pipeline::Filter::Trilinear, Address>;
 /// Colour, normal and snowflake textures: trilinear (MIN_MAG_MIP_LINEAR), wrap or clamp.
 inline pipeline::SamplerState trilinear_sampler(pipeline::TextureAddressMode address) {
-    pipeline::SamplerState s;
-    s.filter = pipeline::Filter::Trilinear;
+    pipeline::SamplerState s = TrilinearSampler<pipeline::TextureAddressMode::Clamp>{};
     s.address_u = s.address_v = address;
     return s;
 }
@@ -135,14 +140,8 @@ inline pipeline::SamplerState bilinear_clamp_sampler() {
     s.address_u = s.address_v = pipeline::TextureAddressMode::Clamp;
     return s;
 }
-/// Render textures: point sampling, clamp addressing (taps beyond the frame's edge give the
-/// edge texel).
-inline pipeline::SamplerState point_clamp_sampler() {
-    pipeline::SamplerState s;
-    s.filter = pipeline::Filter::Point;
-    s.address_u = s.address_v = pipeline::TextureAddressMode::Clamp;
-    return s;
-}
+/// PointClampSampler's state as data.
+inline pipeline::SamplerState point_clamp_sampler() { return PointClampSampler{}; }
 
 /// The checks behind the shaders' validate() methods, which name the shader and the bad value.
 namespace detail {

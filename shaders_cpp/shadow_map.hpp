@@ -95,7 +95,30 @@ struct ShadowMap {
         if (!depth.bound()) return F(1.0f);
         const Projected<F> p = project(light_clip);
         if (!any(p.inside)) return F(1.0f);
-        return select(p.inside, depth.SampleCmpLevelZero(sampler, p.st, p.light_depth, p.inside), F(1.0f));
+        return select(p.inside, compare(p.st, p.light_depth, p.inside), F(1.0f));
+    }
+
+    /// The map's comparisons for N lanes (SampleCmpLevelZero of the lanes of `active`), by the
+    /// compile-time kernel of the sampler's state where it is one of the two above (chosen once
+    /// per call of N lanes, as llvmpipe picks a variant per sampler state), else the run-time one.
+    template <int N>
+    pipeline::Lanes<N> compare(const pipeline::LaneVec<2, pipeline::Lanes<N>>& st, pipeline::Lanes<N> reference,
+                               pipeline::LaneMask<N> active) const {
+        using pipeline::Filter;
+        constexpr pipeline::TextureAddressMode clamp = pipeline::TextureAddressMode::Clamp;
+        if (sampler.address_u == clamp && sampler.address_v == clamp) {
+            if (sampler.filter == Filter::ComparisonPoint) {
+                using Point = pipeline::FixedSampler<Filter::ComparisonPoint, clamp>;
+                return depth.SampleCmpLevelZero(Point::from(sampler), st, reference, active);
+            }
+            if (sampler.filter == Filter::ComparisonLinear) {
+                using Linear = pipeline::FixedSampler<Filter::ComparisonLinear, clamp>;
+                return depth.SampleCmpLevelZero(Linear::from(sampler), st, reference, active);
+            }
+        }
+        pipeline::Lanes<N> out;
+        pipeline::detail::sample_cmp_level_zero_out_of_line<N>(depth, sampler, st, reference, active, out);
+        return out;
     }
 
     /// Throws std::invalid_argument naming the shader and the bad value: a sampler that is

@@ -148,10 +148,10 @@ struct TessellationQuadShader : TerrainTessellation {
     ShadowMap shadow;                  ///< nothing bound: no shadows
     pipeline::TextureView normal_map;  ///< tangent-space normals, sampled at tex
     pipeline::TextureView texture;     ///< the colour texture, sampled at tex * texture_repeat
-    /// The normal map's: trilinear, clamp.
-    pipeline::SamplerState normal_sampler = trilinear_sampler(pipeline::TextureAddressMode::Clamp);
-    /// The colour texture's: trilinear, wrap (it repeats).
-    pipeline::SamplerState texture_sampler = trilinear_sampler(pipeline::TextureAddressMode::Wrap);
+    /// The normal map's: trilinear, clamp (fixed at compile time).
+    TrilinearSampler<pipeline::TextureAddressMode::Clamp> normal_sampler;
+    /// The colour texture's: trilinear, wrap, as it repeats (fixed at compile time).
+    TrilinearSampler<pipeline::TextureAddressMode::Wrap> texture_sampler;
     float texture_repeat = 8.0f;  ///< the colour texture repeats this many times across the plane
     TangentRule tangent_rule = TangentRule::Plane;  ///< the geometry stage's frame
 

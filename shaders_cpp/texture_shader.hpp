@@ -34,9 +34,9 @@ struct TextureShader {
 
     MatrixBuffer matrices;  ///< "Passed in: World, view and projection matrices"
     pipeline::TextureView texture;  ///< the render texture shown: the blurred or the plain scene
-    /// Render textures are point-sampled: drawn 1:1 on the full-screen quad, each pixel reads
-    /// exactly its own texel.
-    pipeline::SamplerState sampler = point_clamp_sampler();
+    /// Render textures are point-sampled (fixed at compile time): drawn 1:1 on the full-screen
+    /// quad, each pixel reads exactly its own texel.
+    PointClampSampler sampler;
 
     /// The vertex shader: the clip position, the texture coordinate and the world normal.
     template <MeshVertexLanes V>

@@ -66,6 +66,25 @@ raster::Surface pattern(int w, int h, raster::Format format = raster::Format::R3
     return s;
 }
 
+/// Calls fn with the FixedSampler of `s` (its state, the filter and the address mode of both
+/// axes as template arguments) where `s`'s filter is one of Filters and both its axes one of
+/// Clamp, Wrap, Mirror, Border; returns whether it did.
+template <pipeline::Filter F, class Fn>
+bool with_fixed_modes(const pipeline::SamplerState& s, Fn& fn) {
+    using pipeline::TextureAddressMode;
+    const auto as = [&]<TextureAddressMode M>() {
+        if (s.address_u != M || s.address_v != M) return false;
+        fn(pipeline::FixedSampler<F, M>::from(s));
+        return true;
+    };
+    return as.template operator()<TextureAddressMode::Clamp>() || as.template operator()<TextureAddressMode::Wrap>() ||
+           as.template operator()<TextureAddressMode::Mirror>() || as.template operator()<TextureAddressMode::Border>();
+}
+template <pipeline::Filter... Filters, class Fn>
+bool with_fixed_sampler(const pipeline::SamplerState& s, Fn&& fn) {
+    return ((s.filter == Filters && with_fixed_modes<Filters>(s, fn)) || ...);
+}
+
 }  // namespace
 
 TEMPLATE_TEST_CASE_SIG("Lanes: arithmetic, comparisons and select give each lane what one float gives", "[lanes]",
@@ -126,6 +145,8 @@ TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sam
     const int shared = GENERATE(0, 1, 2);
     INFO("shared derivatives " << shared);
     const int outlier = shared == 2 ? N - 1 : -1;
+    // SampleLevel magnified, or minified (one level: level 0 by the min filter; a chain: past it).
+    const float lod = spread > 1.0f ? 1.3f : 0.0f;
     const raster::Surface level = pattern(13, 7, format);
     pipeline::Texture2D mipped(pattern(16, 16, format == raster::Format::D32_FLOAT ? raster::Format::R32_FLOAT : format));
     mipped.generate_mips();
@@ -154,15 +175,29 @@ TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sam
                     }
                 }
                 const pipeline::ScopedLiveLanes live(outlier >= 0 ? ~(1u << outlier) : ~0u);
-                const LaneVec<4, Lanes<N>> level_samples = view.SampleLevel(sampler, uv, 0.0f);
+                const LaneVec<4, Lanes<N>> level_samples = view.SampleLevel(sampler, uv, lod);
                 const LaneVec<4, Lanes<N>> grad_samples = view.Sample(sampler, uv, dx, dy);
                 for (int i = 0; i < N; ++i) {
                     if (i == outlier) continue;
                     INFO("filter " << int(filter) << ", address " << int(address) << ", lane " << i);
-                    CHECK(same_bits(pipeline::lane(level_samples, i), view.SampleLevel(sampler, pipeline::lane(uv, i), 0.0f)));
+                    CHECK(same_bits(pipeline::lane(level_samples, i), view.SampleLevel(sampler, pipeline::lane(uv, i), lod)));
                     CHECK(same_bits(pipeline::lane(grad_samples, i),
                                     view.Sample(sampler, pipeline::lane(uv, i), pipeline::lane(dx, i), pipeline::lane(dy, i))));
                 }
+                // The same state fixed at compile time (its own kernels, or the fallback): the same bits.
+                using pipeline::Filter;
+                const bool fixed = with_fixed_sampler<Filter::MinMagMipPoint, Filter::MinMagLinearMipPoint, Filter::MinMagMipLinear,
+                                                      Filter::MinPointMagLinearMipPoint>(sampler, [&](const auto& fixed_sampler) {
+                    const LaneVec<4, Lanes<N>> fixed_level = view.SampleLevel(fixed_sampler, uv, lod);
+                    const LaneVec<4, Lanes<N>> fixed_grad = view.Sample(fixed_sampler, uv, dx, dy);
+                    for (int i = 0; i < N; ++i) {
+                        if (i == outlier) continue;
+                        INFO("fixed: filter " << int(filter) << ", address " << int(address) << ", lane " << i);
+                        CHECK(same_bits(pipeline::lane(fixed_level, i), pipeline::lane(level_samples, i)));
+                        CHECK(same_bits(pipeline::lane(fixed_grad, i), pipeline::lane(grad_samples, i)));
+                    }
+                });
+                REQUIRE(fixed);
             }
         }
     }
@@ -214,6 +249,20 @@ TEMPLATE_TEST_CASE_SIG("Comparison sampling on lanes: each active lane is the on
                                                   : 0.0f;
                             CHECK(same_bits(wide[i], one));
                         }
+                        // The same state fixed at compile time: the same bits.
+                        using pipeline::Filter;
+                        const bool fixed = with_fixed_sampler<Filter::ComparisonMinMagMipPoint, Filter::ComparisonMinMagMipLinear,
+                                                              Filter::ComparisonMinPointMagLinearMipPoint>(
+                            sampler, [&](const auto& fixed_sampler) {
+                                const Lanes<N> fixed_wide = view.SampleCmpLevelZero(
+                                    fixed_sampler, uv, reference, pipeline::LaneMask<N>::from_bits(active));
+                                for (int i = 0; i < N; ++i) {
+                                    INFO("fixed: filter " << int(filter) << ", address " << int(address) << ", func "
+                                                          << func << ", min LOD " << min_lod << ", lane " << i);
+                                    CHECK(same_bits(fixed_wide[i], wide[i]));
+                                }
+                            });
+                        REQUIRE(fixed);
                     }
                 }
             }
