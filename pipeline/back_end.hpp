@@ -11,6 +11,7 @@
 #include <new>
 #include <span>
 #include <type_traits>
+#include <utility>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -172,21 +173,36 @@ inline Lanes<4> eval_plane_quad(const float* planes, int plane, const raster::Qu
     return Lanes<4>(p[0]) + l1 * p[1] + l2 * p[2];
 }
 
-/// Whether store_lanes writes whole cache lines of an R32G32B32A32_FLOAT target: all N lanes
-/// kept, the N / 4 quads side by side in one row of quads (a full-screen pass, a large
-/// triangle's inside), starting on a line in both rows.
+/// Whether all N lanes are kept and the N / 4 quads lie side by side in one row of quads, left
+/// to right (a full-screen pass, a large triangle's inside): each of the two rows of texels is
+/// then one run of N / 2.
+template <int N>
+inline bool full_row_of_quads(const int* qx, const int* qy, unsigned keep) {
+    if (keep != (1u << N) - 1u) return false;
+    for (int q = 1; q < N / 4; ++q) {
+        if (qy[q] != qy[0] || qx[q] != qx[0] + 2 * q) return false;
+    }
+    return true;
+}
+
+/// Whether store_lanes writes whole cache lines of an R32G32B32A32_FLOAT target: a full row of
+/// quads (full_row_of_quads) starting on a line in both rows.
 template <int N>
 inline bool streams_rows(const raster::Surface& target, const int* qx, const int* qy, unsigned keep) {
     if constexpr (N < 8) {
         return false;  // a quad's row of two texels is half a line
     } else {
-        if (keep != (1u << N) - 1u) return false;
-        for (int q = 1; q < N / 4; ++q) {
-            if (qy[q] != qy[0] || qx[q] != qx[0] + 2 * q) return false;
-        }
+        if (!full_row_of_quads<N>(qx, qy, keep)) return false;
         const auto aligned = [](const std::byte* p) { return (reinterpret_cast<std::uintptr_t>(p) & 63u) == 0; };
         return aligned(target.texel_address(qx[0], qy[0])) && aligned(target.texel_address(qx[0], qy[0] + 1));
     }
+}
+
+/// Lane k of N's words in row order: the top row's N / 2 texels of the N / 4 quads, left to
+/// right, then the bottom row's (quad q's lanes 4q, 4q + 1 on top, 4q + 2, 4q + 3 below).
+template <int N>
+constexpr int row_order_lane(int k) {
+    return (k % (N / 2)) / 2 * 4 + (k / (N / 2)) * 2 + k % 2;
 }
 
 /// Writes lanes `keep` of `colour` to `target` without blending (a blend state that is off and
@@ -250,6 +266,17 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
             const F positive = select(colour[c] > 0.0f, colour[c], F(0.0f));
             const F clamped = select(positive < 1.0f, positive, F(1.0f));
             word |= __builtin_convertvector((clamped * 255.0f + 0.5f).v, Ints) << (8 * c);
+        }
+        if constexpr (N >= 8) {
+            if (full_row_of_quads<N>(qx, qy, keep)) {  // each row of texels in one store
+                const Ints rows = [&]<std::size_t... K>(std::index_sequence<K...>) {
+                    return __builtin_shufflevector(word, word, row_order_lane<N>(int(K))...);
+                }(std::make_index_sequence<N>{});
+                std::memcpy(target.texel_address(qx[0], qy[0]), &rows, sizeof rows / 2);
+                std::memcpy(target.texel_address(qx[0], qy[0] + 1), reinterpret_cast<const std::byte*>(&rows) + sizeof rows / 2,
+                            sizeof rows / 2);
+                return;
+            }
         }
         std::int32_t words[N];
         std::memcpy(words, &word, sizeof words);

@@ -306,10 +306,13 @@ TEMPLATE_TEST_CASE_SIG("store_lanes streams whole lines of side-by-side quads, w
     Floats f;
     // Rows of 40 RGBA32F texels: a line is 4 texels, so quads side by side from an x that is a
     // multiple of 4 fill whole lines (streamed); from x = 2, or with a lane not kept, they do not.
+    // R8G8B8A8_UNORM: a full row of quads goes a row of texels a store, from any x.
+    const auto format = GENERATE(raster::Format::R32G32B32A32_FLOAT, raster::Format::R8G8B8A8_UNORM);
+    INFO("format " << raster::format_name(format));
     for (const int x0 : {0, 4, 8, 2, 6}) {
         for (const unsigned keep : {(1u << N) - 1u, ((1u << N) - 1u) & ~(1u << (N - 3))}) {
             INFO("x " << x0 << ", keep " << keep);
-            raster::Surface wide(40, 6, raster::Format::R32G32B32A32_FLOAT), one(40, 6, raster::Format::R32G32B32A32_FLOAT);
+            raster::Surface wide(40, 6, format), one(40, 6, format);
             wide.clear({0.25f, 0.5f, 0.75f, 1.0f});
             one.clear({0.25f, 0.5f, 0.75f, 1.0f});
             int qx[N / 4], qy[N / 4];
@@ -321,7 +324,10 @@ TEMPLATE_TEST_CASE_SIG("store_lanes streams whole lines of side-by-side quads, w
             for (int c = 0; c < 4; ++c) {
                 for (int i = 0; i < N; ++i) colour[c][i] = f.next(-0.5f, 1.5f);
             }
-            CHECK(pipeline::detail::streams_rows<N>(wide, qx, qy, keep) == (x0 % 4 == 0 && keep == (1u << N) - 1u));
+            CHECK(pipeline::detail::full_row_of_quads<N>(qx, qy, keep) == (keep == (1u << N) - 1u));
+            if (format == raster::Format::R32G32B32A32_FLOAT) {
+                CHECK(pipeline::detail::streams_rows<N>(wide, qx, qy, keep) == (x0 % 4 == 0 && keep == (1u << N) - 1u));
+            }
             pipeline::detail::store_lanes<N>(wide, qx, qy, keep, colour);
             for (int i = 0; i < N; ++i) {
                 if (keep & (1u << i)) one.store(qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1), pipeline::lane(colour, i));
