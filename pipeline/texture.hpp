@@ -542,6 +542,14 @@ inline LaneVec<4, Lanes<N>> gather_texels(const raster::Surface& s, typename Lan
             const std::size_t bytes = floats4 ? 16 : 4;
             const std::byte* first = base + std::size_t(index[0]) * bytes;
             const std::size_t pitch = std::size_t(s.width()) * bytes;
+            // A full-screen pass reads on along both rows, a batch of eight texels after another:
+            // the texels 64 on are fetched now, ahead of the hardware's prefetcher, which starts
+            // over at each row of a tile (a prefetch past the level's end is ignored; the address
+            // computed as an integer, as it may lie past the level). The vertical blur, ten rows
+            // a batch, gains most; 32 on gains less (docs/benchmarks.md).
+            const std::uintptr_t ahead = reinterpret_cast<std::uintptr_t>(first) + 64 * bytes;
+            __builtin_prefetch(reinterpret_cast<const void*>(ahead));
+            __builtin_prefetch(reinterpret_cast<const void*>(ahead + pitch));
             if (floats4) return load_side_by_side_quads4(first, pitch);
             return {load_side_by_side_quads1(first, pitch), Lanes<16>(0.0f), Lanes<16>(0.0f), Lanes<16>(1.0f)};
         }
