@@ -13,10 +13,6 @@
 #include <type_traits>
 #include <utility>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "pipeline/capture.hpp"
 #include "pipeline/draw_state.hpp"
 #include "pipeline/lanes.hpp"
@@ -185,19 +181,6 @@ inline bool full_row_of_quads(const int* qx, const int* qy, unsigned keep) {
     return true;
 }
 
-/// Whether store_lanes writes whole cache lines of an R32G32B32A32_FLOAT target: a full row of
-/// quads (full_row_of_quads) starting on a line in both rows.
-template <int N>
-inline bool streams_rows(const raster::Surface& target, const int* qx, const int* qy, unsigned keep) {
-    if constexpr (N < 8) {
-        return false;  // a quad's row of two texels is half a line
-    } else {
-        if (!full_row_of_quads<N>(qx, qy, keep)) return false;
-        const auto aligned = [](const std::byte* p) { return (reinterpret_cast<std::uintptr_t>(p) & 63u) == 0; };
-        return aligned(target.texel_address(qx[0], qy[0])) && aligned(target.texel_address(qx[0], qy[0] + 1));
-    }
-}
-
 /// Lane k of N's words in row order: the top row's N / 2 texels of the N / 4 quads, left to
 /// right, then the bottom row's (quad q's lanes 4q, 4q + 1 on top, 4q + 2, 4q + 3 below).
 template <int N>
@@ -234,27 +217,21 @@ inline void store_lanes(raster::Surface& target, const int* qx, const int* qy, u
     };
     switch (target.format()) {
     case raster::Format::R32G32B32A32_FLOAT: {
-        // Whole cache lines (streams_rows) are stored around the caches, with no line read for
-        // ownership, the rows of texels in order for the write-combining buffers.
-#if defined(__SSE2__)
-        const bool stream = streams_rows<N>(target, qx, qy, keep);
-#else
-        const bool stream = false;
-#endif
+        // Plain stores, not streaming ones: the next pass reads the target, and finds it in the
+        // shared cache (the back-buffer pass after the vertical blur's 14.7 MB, docs/benchmarks.md).
+        const bool full_row = full_row_of_quads<N>(qx, qy, keep);
+        std::byte* const top = full_row ? target.texel_address(qx[0], qy[0]) : nullptr;
+        std::byte* const bottom = full_row ? target.texel_address(qx[0], qy[0] + 1) : nullptr;
         for (int g = 0; g < N; g += 4) {
             if (!((keep >> g) & 15u)) continue;
             Lanes<4>::Vector channel[4], texels[4];
             for (int c = 0; c < 4; ++c) std::memcpy(&channel[c], reinterpret_cast<const float*>(&colour[c].v) + g, 16);
             transpose4(channel, texels);  // its own inverse
-#if defined(__SSE2__)
-            if (stream) {
-                for (int j = 0; j < 4; ++j) {  // texel j of quad g / 4, in lane order
-                    _mm_stream_ps(reinterpret_cast<float*>(target.texel_address(qx[g / 4] + (j & 1), qy[g / 4] + (j >> 1))),
-                                  texels[j]);
-                }
+            if (full_row) {  // quad g / 4's texels at 32 (g / 4) bytes into each row, no address computed
+                std::memcpy(top + 8 * g, &texels[0], 32);
+                std::memcpy(bottom + 8 * g, &texels[2], 32);
                 continue;
             }
-#endif
             store_quad(g / 4, reinterpret_cast<const std::byte*>(texels), 16);
         }
         return;
@@ -656,8 +633,8 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
 
     if (!primitives.empty()) {
         depth.prefetch(rect);
-        // Not for a tile of one primitive (a full-screen pass): its colour lines are written
-        // whole by streaming stores (store_lanes), which a prefetch for writing would first read.
+        // Not for a tile of one primitive (a full-screen pass), which writes its rows in order
+        // (a32beb1: the back buffer 2.71-2.81 -> 2.22-2.36 ms without, docs/benchmarks.md).
         if (targets.color[0] && primitives.size() > 1) detail::prefetch_tile(*targets.color[0], rect);
     }
     detail::QuadBatch<N> batch;  // the quads waiting to be shaded
@@ -704,9 +681,6 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
         });
     }
     if (batch.count > 0) flush();
-#if defined(__SSE2__)
-    _mm_sfence();  // store_lanes' streaming stores ordered before the tile is done (another thread reads it)
-#endif
     return pixels_shaded;
 }
 

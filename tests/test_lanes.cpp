@@ -301,12 +301,11 @@ TEMPLATE_TEST_CASE_SIG("store_lanes writes the kept lanes as Surface::store does
     }
 }
 
-TEMPLATE_TEST_CASE_SIG("store_lanes streams whole lines of side-by-side quads, with Surface::store's bytes", "[lanes]",
+TEMPLATE_TEST_CASE_SIG("store_lanes writes full rows of side-by-side quads with Surface::store's bytes", "[lanes]",
                        ((int N), N), 8, 16) {
     Floats f;
-    // Rows of 40 RGBA32F texels: a line is 4 texels, so quads side by side from an x that is a
-    // multiple of 4 fill whole lines (streamed); from x = 2, or with a lane not kept, they do not.
-    // R8G8B8A8_UNORM: a full row of quads goes a row of texels a store, from any x.
+    // Quads side by side with every lane kept go a row of texels at a time (from any x, on a
+    // line or not); with a lane not kept, quad by quad.
     const auto format = GENERATE(raster::Format::R32G32B32A32_FLOAT, raster::Format::R8G8B8A8_UNORM);
     INFO("format " << raster::format_name(format));
     for (const int x0 : {0, 4, 8, 2, 6}) {
@@ -325,9 +324,6 @@ TEMPLATE_TEST_CASE_SIG("store_lanes streams whole lines of side-by-side quads, w
                 for (int i = 0; i < N; ++i) colour[c][i] = f.next(-0.5f, 1.5f);
             }
             CHECK(pipeline::detail::full_row_of_quads<N>(qx, qy, keep) == (keep == (1u << N) - 1u));
-            if (format == raster::Format::R32G32B32A32_FLOAT) {
-                CHECK(pipeline::detail::streams_rows<N>(wide, qx, qy, keep) == (x0 % 4 == 0 && keep == (1u << N) - 1u));
-            }
             pipeline::detail::store_lanes<N>(wide, qx, qy, keep, colour);
             for (int i = 0; i < N; ++i) {
                 if (keep & (1u << i)) one.store(qx[i >> 2] + (i & 1), qy[i >> 2] + ((i >> 1) & 1), pipeline::lane(colour, i));
@@ -335,14 +331,18 @@ TEMPLATE_TEST_CASE_SIG("store_lanes streams whole lines of side-by-side quads, w
             REQUIRE(std::memcmp(wide.bytes().data(), one.bytes().data(), one.bytes().size()) == 0);
         }
     }
-    // Quads not in one row of quads are not streamed.
-    raster::Surface target(40, 6, raster::Format::R32G32B32A32_FLOAT);
+    // Quads not in one row of quads, or not left to right, are not a full row.
     int qx[N / 4], qy[N / 4];
     for (int q = 0; q < N / 4; ++q) {
         qx[q] = 2 * q;
         qy[q] = q == N / 4 - 1 ? 4 : 2;
     }
-    CHECK_FALSE(pipeline::detail::streams_rows<N>(target, qx, qy, (1u << N) - 1u));
+    CHECK_FALSE(pipeline::detail::full_row_of_quads<N>(qx, qy, (1u << N) - 1u));
+    for (int q = 0; q < N / 4; ++q) {
+        qx[q] = 2 * (N / 4 - 1 - q);
+        qy[q] = 2;
+    }
+    CHECK_FALSE(pipeline::detail::full_row_of_quads<N>(qx, qy, (1u << N) - 1u));
 }
 
 namespace {
