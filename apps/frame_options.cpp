@@ -52,7 +52,7 @@ void add_frame_options(CLI::App& command, FrameOptions& options) {
         ->check(whole_number_in(1, 256));
     command
         .add_option("--lanes", options.lanes,
-                    "SIMD lanes of the vertex, domain and pixel stages: native (16 with AVX-512, 8 with AVX2, "
+                    "SIMD lanes of the vertex, hull, domain, geometry and pixel stages: native (16 with AVX-512, 8 with AVX2, "
                     "else 4), or 1, 4, 8, 16; "
                     "the frame's bytes are the same for every choice")
         ->check(CLI::IsMember({"native", "1", "4", "8", "16"}))

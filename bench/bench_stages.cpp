@@ -4,10 +4,14 @@
 //   scene pass's TessellationQuadShader::domain (range(0) = 0; displaced surface point, world
 //   position, light 0's clip position) and the depth passes' DepthShader::domain (1), through
 //   pipeline::run_domain_stage on one lane (lanes:1) or the native width (lanes:0);
-// - BM_PatchConstantStage: patches per second of the terrain's patch-constant stage (frustum
-//   test, five heightmap reads, distance factors) over all of the grid's 100 x 100 patches under the
-//   default camera, through pipeline::run_patch_constant_stage on one lane (lanes:1) or the
-//   native width (lanes:0);
+// - BM_HullStage: patches per second of the terrain's hull stage (the control points passed
+//   through; the patch-constant stage's frustum test, five heightmap reads, distance factors)
+//   over all of the grid's 100 x 100 patches under the default camera, through
+//   pipeline::run_hull_stage on one lane (lanes:1) or the native width (lanes:0);
+// - BM_GeometryStage: primitives per second of a geometry stage through
+//   pipeline::run_geometry_stage, 64 at a time as the front end runs it: the snow's
+//   (GeometryShader, snow:1; a billboard per point of the canonical 10,000) or the terrain's
+//   (TessellationQuadShader, snow:0; the plane's frame on 64k triangles), lanes as above;
 // - BM_TriangleSetup: triangle setups per second, raster::SetupBuffer::add_triangle (facing,
 //   fixed-point edge functions, bounds, interpolation planes) for 100k small screen triangles
 //   carrying `attributes` floats each (0: the shadow pass; 18: the terrain's pixel input);
@@ -39,6 +43,7 @@
 #include "scene/lights.hpp"
 #include "scene/meshes.hpp"
 #include "shaders_cpp/depth_shader.hpp"
+#include "shaders_cpp/geometry_shader.hpp"
 #include "shaders_cpp/tessellation_quad_shader.hpp"
 
 using namespace tessera;
@@ -119,7 +124,7 @@ BENCHMARK(BM_DomainStage)
     ->ArgNames({"depth_shader", "factor", "lanes"});
 
 /// args: lanes (1 one lane, 0 native).
-void BM_PatchConstantStage(benchmark::State& st) {
+void BM_HullStage(benchmark::State& st) {
     const pipeline::Texture2D heightmap = canonical_heightmap();
     shaders::TessellationQuadShader terrain;
     view_terrain(terrain, heightmap);
@@ -128,13 +133,15 @@ void BM_PatchConstantStage(benchmark::State& st) {
     for (const scene::MeshVertex& v : patches.vertices) shaded.push_back(terrain.vertex(v));
     const std::size_t count = patches.indices.size() / 4;
     std::vector<shaders::TessellationFactors> factors(count);
+    std::vector<shaders::TerrainTessellation::OutputPatch> outputs(count);
     const pipeline::LaneWidth lanes = st.range(0) == 1 ? pipeline::LaneWidth::one : pipeline::native_lane_width();
     for (auto _ : st) {
-        pipeline::run_patch_constant_stage<shaders::TessellationQuadShader, shaders::VertexIn>(
+        pipeline::run_hull_stage<shaders::TessellationQuadShader, shaders::VertexIn>(
             lanes, terrain, count,
             [&](std::size_t p, int i) -> const shaders::VertexIn& { return shaded[patches.indices[p * 4 + std::size_t(i)]]; },
-            factors.data());
+            outputs.data(), factors.data());
         benchmark::DoNotOptimize(factors.data());
+        benchmark::DoNotOptimize(outputs.data());
         benchmark::ClobberMemory();
     }
     st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(count));
@@ -142,7 +149,64 @@ void BM_PatchConstantStage(benchmark::State& st) {
                                                  [](const shaders::TessellationFactors& f) { return f.edges[0] == 0.0f; }));
     st.counters["lanes"] = double(int(lanes));
 }
-BENCHMARK(BM_PatchConstantStage)->Arg(1)->Arg(0)->ArgNames({"lanes"});
+BENCHMARK(BM_HullStage)->Arg(1)->Arg(0)->ArgNames({"lanes"});
+
+/// `count` primitives of `shader`'s geometry stage, vertex j of primitive p at
+/// inputs[p * K + j], through run_geometry_stage 64 at a time; items: primitives.
+template <class Shader>
+void geometry_stage(benchmark::State& st, const Shader& shader,
+                    const std::vector<typename pipeline::GeometryTypes<Shader>::Input>& inputs) {
+    using G = pipeline::GeometryTypes<Shader>;
+    constexpr std::size_t k = std::size_t(G::input_vertices);
+    constexpr std::size_t capacity = G::Stream::capacity_for(Shader::max_vertex_count);
+    const std::size_t count = inputs.size() / k;
+    std::vector<typename G::Out> emitted(pipeline::geometry_batch * capacity);
+    std::vector<std::uint32_t> sizes(pipeline::geometry_batch);
+    const pipeline::LaneWidth lanes = st.range(1) == 1 ? pipeline::LaneWidth::one : pipeline::native_lane_width();
+    std::uint64_t vertices = 0;
+    for (auto _ : st) {
+        for (std::size_t b = 0; b < count; b += pipeline::geometry_batch) {
+            const std::size_t n = std::min(pipeline::geometry_batch, count - b);
+            pipeline::run_geometry_stage(
+                lanes, shader, n,
+                [&](std::size_t p, int j) -> const typename G::Input& { return inputs[(b + p) * k + std::size_t(j)]; },
+                emitted.data(), sizes.data());
+            vertices += sizes[0];
+            benchmark::DoNotOptimize(emitted.data());
+            benchmark::ClobberMemory();
+        }
+    }
+    st.SetItemsProcessed(std::int64_t(st.iterations()) * std::int64_t(count));
+    benchmark::DoNotOptimize(vertices);
+    st.counters["lanes"] = double(int(lanes));
+}
+
+/// args: snow (1 the GeometryShader, 0 the TessellationQuadShader), lanes (1 one lane, 0 native).
+void BM_GeometryStage(benchmark::State& st) {
+    const scene::Camera camera;
+    if (st.range(0) == 1) {
+        shaders::GeometryShader snow;
+        snow.matrices.view = camera.view();
+        snow.matrices.projection = camera.projection();
+        snow.camera.camera_position = camera.position();
+        const scene::Mesh points = scene::snow_mesh(0.0f);
+        std::vector<shaders::VertexIn> inputs;
+        for (const scene::MeshVertex& v : points.vertices) inputs.push_back(snow.vertex(v));
+        geometry_stage(st, snow, inputs);
+    } else {
+        shaders::TessellationQuadShader terrain;
+        terrain.matrices.view = camera.view();
+        terrain.matrices.projection = camera.projection();
+        std::vector<shaders::TessellationQuadShader::DomainOut> inputs(3 * 65536);
+        for (std::size_t i = 0; i < inputs.size(); ++i) {
+            const float x = float(i % 301) * 0.1f, z = float(i % 257) * 0.1f;
+            inputs[i] = {glm::vec4(x, 0.5f, z, 1.0f), glm::vec2(x, z) * 0.01f, glm::vec3(0, 1, 0),
+                         glm::vec3(x, 0.5f, z), glm::vec4(x, z, 0.5f, 1.0f)};
+        }
+        geometry_stage(st, terrain, inputs);
+    }
+}
+BENCHMARK(BM_GeometryStage)->ArgsProduct({{1, 0}, {1, 0}})->ArgNames({"snow", "lanes"});
 
 /// 100k right triangles with legs of 4.5 pixels (about 10 pixels each) on a grid over the
 /// screen, clockwise (front-facing), in clip space (w = 1), each vertex followed by

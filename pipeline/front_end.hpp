@@ -79,11 +79,15 @@ struct FrontEndScratch {
     raster::ClipBuffer clip;          ///< the clipper's polygons
     TessellatorOutput tessellated;    ///< one patch's domain points and primitives, when not a stored pattern
     std::vector<std::byte> domain_out;  ///< one patch's domain-stage outputs
-    std::vector<std::byte> emitted;     ///< one primitive's geometry-stage outputs
+    std::vector<std::byte> emitted;     ///< one batch's geometry-stage outputs (geometry_batch primitives)
+    std::vector<std::byte> hull_out;    ///< one chunk's hull-stage output patches
     std::vector<std::byte> constants;   ///< one chunk's patch constants
     std::vector<std::byte> prepared;    ///< one patch's domain points prepared (PreparedVertex)
     std::vector<std::byte> snapped;     ///< the same points snapped (raster::SnappedVertex)
 };
+
+/// Primitives a geometry-stage batch takes: the lane calls' outputs, waiting for setup in order.
+inline constexpr std::size_t geometry_batch = 64;
 
 /// One chunk's output: its primitives set up, merged in chunk order after the front end.
 struct FrontEndChunk {
@@ -110,35 +114,6 @@ T* scratch_array(std::vector<std::byte>& bytes, std::size_t n) {
 template <class Wide, class One, int N>
 concept LanesOf = !std::is_void_v<Wide> && std::same_as<Wide, RebindLanes<One, Lanes<N>>> &&
                   sizeof(Wide) == sizeof(One) * std::size_t(N) && sizeof(One) % sizeof(float) == 0;
-
-/// The wide struct of N lanes, lane i from pick(i) for i < count (count <= N); lanes past count
-/// repeat pick(count - 1), so that they compute on real inputs (no NaN or trap), and are dropped.
-template <int N, class One, class Pick>
-RebindLanes<One, Lanes<N>> gather_lanes(int count, const Pick& pick) {
-    constexpr int floats = int(sizeof(One) / sizeof(float));
-    float across[floats][N];  // float k of lane i at [k][i]
-    for (int i = 0; i < N; ++i) {
-        float one[floats];
-        std::memcpy(one, static_cast<const void*>(&pick(i < count ? i : count - 1)), sizeof one);
-        for (int k = 0; k < floats; ++k) across[k][i] = one[k];
-    }
-    RebindLanes<One, Lanes<N>> wide;
-    std::memcpy(static_cast<void*>(&wide), across, sizeof across);
-    return wide;
-}
-
-/// out[0 .. count) = lanes 0 .. count of `wide`.
-template <int N, class One>
-void scatter_lanes(const RebindLanes<One, Lanes<N>>& wide, int count, One* out) {
-    constexpr int floats = int(sizeof(One) / sizeof(float));
-    float across[floats][N];
-    std::memcpy(across, static_cast<const void*>(&wide), sizeof across);
-    for (int i = 0; i < count; ++i) {
-        float one[floats];
-        for (int k = 0; k < floats; ++k) one[k] = across[k][i];
-        std::memcpy(static_cast<void*>(&out[i]), one, sizeof one);
-    }
-}
 
 // A kernel per instruction set, as the back end's (pipeline/lanes.hpp, TESSERA_LANES16_TARGET):
 // flatten inlines the stage's lane code into the kernel, compiled for that ISA. ThreadSanitizer
@@ -204,6 +179,29 @@ concept HasLanePatchConstantStage =
         { s.patch_constants(in) } -> LanesOf<typename TessellationTypes<S, VOut>::Constants, N>;
     };
 
+/// Whether S's hull stage (its control-point phase) runs on N lanes: hull(InputPatch of
+/// RebindLanes<VOut, Lanes<N>>, id) returns RebindLanes<HullOut, Lanes<N>>, N patches a call.
+template <class S, class VOut, int N>
+concept HasLaneHullStage =
+    HasTessellation<S, VOut> && LanesOf<RebindLanes<VOut, Lanes<N>>, VOut, N> &&
+    requires(const S& s, const InputPatch<RebindLanes<VOut, Lanes<N>>, S::input_control_points>& in) {
+        { s.hull(in, 0) } -> LanesOf<typename TessellationTypes<S, VOut>::HullOut, N>;
+    };
+
+/// Whether S's geometry stage runs on N lanes: geometry(std::array of RebindLanes<In, Lanes<N>>,
+/// the lane Stream of RebindLanes<Out, Lanes<N>>), N primitives a call.
+template <class S, int N>
+concept HasLaneGeometryStage =
+    HasGeometryStage<S> &&
+    LanesOf<RebindLanes<typename GeometryTypes<S>::Input, Lanes<N>>, typename GeometryTypes<S>::Input, N> &&
+    LanesOf<RebindLanes<typename GeometryTypes<S>::Out, Lanes<N>>, typename GeometryTypes<S>::Out, N> &&
+    requires(const S& s,
+             const std::array<RebindLanes<typename GeometryTypes<S>::Input, Lanes<N>>,
+                              std::size_t(GeometryTypes<S>::input_vertices)>& in,
+             Stream<RebindLanes<typename GeometryTypes<S>::Out, Lanes<N>>, GeometryTypes<S>::Stream::topology>& out) {
+        s.geometry(in, out);
+    };
+
 /// The vertex stage: out[i] = shader.vertex(vertices[shade[i]]), in parallel pieces, N vertices
 /// a call where the shader has a lane vertex stage and `width` is not one (the same bits as one
 /// at a time: every lane computes what the one-lane call computes, in the same order).
@@ -266,18 +264,26 @@ void run_domain_stage(LaneWidth width, const Shader& shader,
     }
 }
 
-/// The patch-constant stage of `count` patches: out[p] = shader.patch_constants(patch p), whose
-/// control point i is point(p, i) (a const VOut&), N patches a call where the shader has a lane
-/// patch-constant stage and `width` is not one (the same bits as one at a time).
+/// The hull stage of `count` patches, whose control point i of patch p is point(p, i) (a const
+/// VOut&): outputs[p][i] = shader.hull(patch p, i) (the control-point phase) and constants[p] =
+/// shader.patch_constants(patch p) (the patch-constant phase). N patches a call, from one gather
+/// of their control points, for each phase the shader writes over lanes, where `width` is not
+/// one; the same bits as one patch at a time.
 template <class Shader, class VOut, class Point>
-void run_patch_constant_stage(LaneWidth width, const Shader& shader, std::size_t count, const Point& point,
-                              typename TessellationTypes<Shader, VOut>::Constants* out) {
+void run_hull_stage(LaneWidth width, const Shader& shader, std::size_t count, const Point& point,
+                    typename TessellationTypes<Shader, VOut>::Output* outputs,
+                    typename TessellationTypes<Shader, VOut>::Constants* constants) {
     using TT = TessellationTypes<Shader, VOut>;
     constexpr int points = Shader::input_control_points;
-    if constexpr (HasLanePatchConstantStage<Shader, VOut, 4> && HasLanePatchConstantStage<Shader, VOut, 8> &&
-                  HasLanePatchConstantStage<Shader, VOut, 16>) {
-        if (width != LaneWidth::one) {
-            return run_on_lanes(width, [&]<int N>() {
+    constexpr bool lane_hull = HasLaneHullStage<Shader, VOut, 4> && HasLaneHullStage<Shader, VOut, 8> &&
+                               HasLaneHullStage<Shader, VOut, 16>;
+    constexpr bool lane_constants = HasLanePatchConstantStage<Shader, VOut, 4> &&
+                                    HasLanePatchConstantStage<Shader, VOut, 8> &&
+                                    HasLanePatchConstantStage<Shader, VOut, 16>;
+    const bool on_lanes = width != LaneWidth::one;
+    if constexpr (lane_hull || lane_constants) {
+        if (on_lanes) {
+            run_on_lanes(width, [&]<int N>() {
                 InputPatch<RebindLanes<VOut, Lanes<N>>, points> in;
                 for (std::size_t first = 0; first < count; first += std::size_t(N)) {
                     const int lanes = int(std::min<std::size_t>(std::size_t(N), count - first));
@@ -286,15 +292,75 @@ void run_patch_constant_stage(LaneWidth width, const Shader& shader, std::size_t
                             return point(first + std::size_t(lane), i);
                         });
                     }
-                    scatter_lanes<N, typename TT::Constants>(shader.patch_constants(in), lanes, out + first);
+                    if constexpr (lane_hull) {
+                        // Control point i of patch p at stride output_control_points from patch p - 1's.
+                        static_assert(sizeof(typename TT::Output) ==
+                                      sizeof(typename TT::HullOut) * std::size_t(Shader::output_control_points));
+                        for (int i = 0; i < Shader::output_control_points; ++i) {
+                            scatter_lanes<N, typename TT::HullOut>(shader.hull(in, i), lanes,
+                                                                    &outputs[first][std::size_t(i)],
+                                                                    std::size_t(Shader::output_control_points));
+                        }
+                    }
+                    if constexpr (lane_constants) {
+                        scatter_lanes<N, typename TT::Constants>(shader.patch_constants(in), lanes, constants + first);
+                    }
+                }
+            });
+        }
+    }
+    const bool hull_done = lane_hull && on_lanes, constants_done = lane_constants && on_lanes;
+    if (hull_done && constants_done) return;
+    for (std::size_t p = 0; p < count; ++p) {
+        typename TT::Input in;
+        for (int i = 0; i < points; ++i) in[std::size_t(i)] = point(p, i);
+        if (!hull_done) {
+            for (int i = 0; i < Shader::output_control_points; ++i) outputs[p][std::size_t(i)] = shader.hull(in, i);
+        }
+        if (!constants_done) constants[p] = shader.patch_constants(in);
+    }
+}
+
+/// The geometry stage of `count` primitives, whose vertex k of primitive p is corner(p, k) (a
+/// const Input&): primitive p's strips as a list at emitted + p * stride, stride =
+/// Stream::capacity_for(max_vertex_count), and its number of list vertices at sizes[p]. N
+/// primitives a call where the shader's geometry stage is written over lanes and `width` is not
+/// one; the same bits as one primitive at a time.
+template <class Shader, class Corner>
+void run_geometry_stage(LaneWidth width, const Shader& shader, std::size_t count, const Corner& corner,
+                        typename GeometryTypes<Shader>::Out* emitted, std::uint32_t* sizes) {
+    using G = GeometryTypes<Shader>;
+    using In = typename G::Input;
+    using Out = typename G::Out;
+    constexpr int k = G::input_vertices;
+    constexpr std::size_t stride = G::Stream::capacity_for(Shader::max_vertex_count);
+    const std::string_view name = shader_name<Shader>();
+    if constexpr (HasLaneGeometryStage<Shader, 4> && HasLaneGeometryStage<Shader, 8> &&
+                  HasLaneGeometryStage<Shader, 16>) {
+        if (width != LaneWidth::one) {
+            return run_on_lanes(width, [&]<int N>() {
+                std::array<RebindLanes<In, Lanes<N>>, std::size_t(k)> in;
+                for (std::size_t first = 0; first < count; first += std::size_t(N)) {
+                    const int lanes = int(std::min<std::size_t>(std::size_t(N), count - first));
+                    for (int j = 0; j < k; ++j) {
+                        in[std::size_t(j)] = gather_lanes<N, In>(lanes, [&](int lane) -> const In& {
+                            return corner(first + std::size_t(lane), j);
+                        });
+                    }
+                    Stream<RebindLanes<Out, Lanes<N>>, G::Stream::topology> stream(emitted + first * stride, stride, lanes,
+                                                                                  Shader::max_vertex_count, name);
+                    shader.geometry(in, stream);
+                    for (int i = 0; i < lanes; ++i) sizes[first + std::size_t(i)] = std::uint32_t(stream.size(i));
                 }
             });
         }
     }
     for (std::size_t p = 0; p < count; ++p) {
-        typename TT::Input in;
-        for (int i = 0; i < points; ++i) in[std::size_t(i)] = point(p, i);
-        out[p] = shader.patch_constants(in);
+        std::array<In, std::size_t(k)> primitive;
+        for (int j = 0; j < k; ++j) primitive[std::size_t(j)] = corner(p, j);
+        typename G::Stream stream(emitted + p * stride, Shader::max_vertex_count, name);
+        shader.geometry(primitive, stream);
+        sizes[p] = std::uint32_t(stream.size());
     }
 }
 
@@ -323,8 +389,11 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
         clip_and_setup(std::span<const float* const>(floats, std::size_t(k)), stride, id, viewport, band, scratch.clip,
                        chunk.primitives, chunk.counters);
     };
-    // The geometry stage, where the shader has one.
-    const auto geometry_stage = [&]<class T>(const T* const* corners, int k, std::uint32_t id) {
+    // `count` primitives of k vertices, vertex j of primitive p corner(p, j) (a const reference),
+    // primitive ID id_of(p): through the geometry stage where the shader has one, a batch at a
+    // time, then every primitive emitted, in order; else each primitive as it is.
+    const auto geometry_stage = [&](std::size_t count, int k, const auto& corner, const auto& id_of) {
+        using T = std::remove_cvref_t<decltype(corner(std::size_t(0), 0))>;
         if constexpr (HasGeometryStage<Shader>) {
             using G = GeometryTypes<Shader>;
             static_assert(std::is_same_v<typename G::Input, T>,
@@ -334,20 +403,29 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
                                             std::to_string(G::input_vertices) + " vertices, the draw makes " +
                                             std::to_string(k));
             }
-            std::array<T, std::size_t(G::input_vertices)> primitive;
-            for (int i = 0; i < G::input_vertices; ++i) primitive[std::size_t(i)] = *corners[i];
-            Last* emitted = scratch_array<Last>(scratch.emitted, G::Stream::capacity_for(Shader::max_vertex_count));
-            typename G::Stream stream(emitted, Shader::max_vertex_count, name);
-            shader.geometry(primitive, stream);
+            constexpr std::size_t capacity = G::Stream::capacity_for(Shader::max_vertex_count);
             constexpr int out_per = G::Stream::vertices_per_primitive;
-            for (std::size_t v = 0; v + out_per <= stream.size(); v += out_per) {
-                const Last* out[3] = {&emitted[v], &emitted[v + (out_per > 1 ? 1 : 0)],
-                                      &emitted[v + (out_per > 2 ? 2 : 0)]};
-                rasterize_primitive(out, out_per, id);
-                ++chunk.geometry_out;
+            Last* const emitted = scratch_array<Last>(scratch.emitted, geometry_batch * capacity);
+            std::uint32_t sizes[geometry_batch];
+            for (std::size_t b = 0; b < count; b += geometry_batch) {
+                const std::size_t n = std::min(geometry_batch, count - b);
+                run_geometry_stage(
+                    lanes, shader, n, [&](std::size_t p, int j) -> const T& { return corner(b + p, j); }, emitted, sizes);
+                for (std::size_t p = 0; p < n; ++p) {
+                    const Last* const list = emitted + p * capacity;
+                    for (std::size_t v = 0; v + out_per <= sizes[p]; v += out_per) {
+                        const Last* out[3] = {&list[v], &list[v + (out_per > 1 ? 1 : 0)], &list[v + (out_per > 2 ? 2 : 0)]};
+                        rasterize_primitive(out, out_per, id_of(b + p));
+                        ++chunk.geometry_out;
+                    }
+                }
             }
         } else {
-            rasterize_primitive(corners, k, id);
+            for (std::size_t p = 0; p < count; ++p) {
+                const T* corners[3];
+                for (int j = 0; j < k; ++j) corners[j] = &corner(p, j);
+                rasterize_primitive(corners, k, id_of(p));
+            }
         }
     };
 
@@ -357,16 +435,14 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
         const auto control_point = [&](std::size_t p, int i) -> const VOut& {
             return shaded[assembly.primitives[p * per + std::size_t(i)]];
         };
-        // The chunk's patch constants first, N patches a call.
+        // The chunk's hull stage first (control points and patch constants), N patches a call.
+        auto* const all_outputs = scratch_array<typename TT::Output>(scratch.hull_out, last - first);
         auto* const all_constants = scratch_array<typename TT::Constants>(scratch.constants, last - first);
-        run_patch_constant_stage<Shader, VOut>(
+        run_hull_stage<Shader, VOut>(
             lanes, shader, last - first, [&](std::size_t p, int i) -> const VOut& { return control_point(first + p, i); },
-            all_constants);
+            all_outputs, all_constants);
         for (std::size_t p = first; p < last; ++p) {
-            typename TT::Input in;
-            for (int i = 0; i < Shader::input_control_points; ++i) in[std::size_t(i)] = control_point(p, i);
-            typename TT::Output out;
-            for (int i = 0; i < Shader::output_control_points; ++i) out[std::size_t(i)] = shader.hull(in, i);
+            const typename TT::Output& out = all_outputs[p - first];
             const auto& constants = all_constants[p - first];
             const std::span<const float> edges(constants.edges);
             std::span<const float> inside;
@@ -420,18 +496,16 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
                     continue;
                 }
             }
-            for (std::size_t i = 0; i + std::size_t(k) <= indices.size(); i += std::size_t(k)) {
-                const DOut* corners[3];
-                for (int j = 0; j < k; ++j) corners[j] = &domain_out[indices[i + std::size_t(j)]];
-                geometry_stage(corners, k, std::uint32_t(p));
-            }
+            geometry_stage(
+                indices.size() / std::size_t(k), k,
+                [&](std::size_t t, int j) -> const DOut& { return domain_out[indices[t * std::size_t(k) + std::size_t(j)]]; },
+                [&](std::size_t) { return std::uint32_t(p); });
         }
     } else {
-        for (std::size_t p = first; p < last; ++p) {
-            const VOut* corners[3];
-            for (std::size_t k = 0; k < per; ++k) corners[k] = &shaded[assembly.primitives[p * per + k]];
-            geometry_stage(corners, int(per), std::uint32_t(p));
-        }
+        geometry_stage(
+            last - first, int(per),
+            [&](std::size_t q, int j) -> const VOut& { return shaded[assembly.primitives[(first + q) * per + std::size_t(j)]]; },
+            [&](std::size_t q) { return std::uint32_t(first + q); });
     }
 }
 

@@ -516,7 +516,76 @@ template <template <class> class T, class F>
 struct rebind_lanes<T<float>, F> {
     using type = T<F>;  ///< the struct over F
 };
+/// T<F> for T<Lanes<N>> (RebindLanes<T<Lanes<N>>, float> is the one-lane struct).
+template <template <class> class T, int N, class F>
+struct rebind_lanes<T<Lanes<N>>, F> {
+    using type = T<F>;  ///< the struct over F
+};
 template <class T, class F>
 using RebindLanes = typename rebind_lanes<T, F>::type;  ///< T<F>, or void
+
+/// N for a stage struct T<Lanes<N>>, 0 for anything else (one lane included).
+template <class T>
+inline constexpr int lanes_of_struct = 0;
+template <template <class> class T, int N>
+inline constexpr int lanes_of_struct<T<Lanes<N>>> = N;
+
+namespace detail {
+/// Floats [4b, 4b + 4) of four one-lane structs (rows) <-> lanes [4g, 4g + 4) of floats 4b ..
+/// 4b + 3 of the wide struct (columns): one 4 x 4 transpose, 16-byte loads and stores.
+template <int N>
+inline void rows_to_columns(const std::byte* const (&rows)[4], std::size_t b, int g, std::byte* wide) {
+    Lanes<4>::Vector t[4], c[4];
+    for (int r = 0; r < 4; ++r) std::memcpy(&t[r], rows[r] + 16 * b, 16);
+    transpose4(t, c);
+    for (std::size_t j = 0; j < 4; ++j) std::memcpy(wide + ((4 * b + j) * std::size_t(N) + 4 * std::size_t(g)) * 4, &c[j], 16);
+}
+}  // namespace detail
+
+/// The wide struct of N lanes, lane i from pick(i) (a const One&) for i < count (count <= N);
+/// lanes past count repeat pick(count - 1), so that they compute on real inputs (no NaN or
+/// trap). Four lanes and four floats at a time (4 x 4 transposes), the rest float by float.
+template <int N, class One, class Pick>
+RebindLanes<One, Lanes<N>> gather_lanes(int count, const Pick& pick) {
+    static_assert(sizeof(RebindLanes<One, Lanes<N>>) == sizeof(One) * std::size_t(N) && sizeof(One) % sizeof(float) == 0);
+    constexpr std::size_t floats = sizeof(One) / sizeof(float), blocks = floats / 4;
+    RebindLanes<One, Lanes<N>> wide;
+    auto* const w = reinterpret_cast<std::byte*>(&wide);
+    for (int g = 0; g < N / 4; ++g) {
+        const std::byte* rows[4];
+        for (int r = 0; r < 4; ++r) {
+            const int lane = 4 * g + r;
+            rows[r] = reinterpret_cast<const std::byte*>(&pick(lane < count ? lane : count - 1));
+        }
+        for (std::size_t b = 0; b < blocks; ++b) detail::rows_to_columns<N>(rows, b, g, w);
+        for (std::size_t k = 4 * blocks; k < floats; ++k) {
+            for (int r = 0; r < 4; ++r) std::memcpy(w + (k * std::size_t(N) + std::size_t(4 * g + r)) * 4, rows[r] + 4 * k, 4);
+        }
+    }
+    return wide;
+}
+
+/// out[i * stride] = lane i of `wide`, as the one-lane struct (float k of it lane i of float k
+/// of `wide`), for i < count. Four lanes and four floats at a time, the rest float by float.
+template <int N, class One>
+void scatter_lanes(const RebindLanes<One, Lanes<N>>& wide, int count, One* out, std::size_t stride = 1) {
+    static_assert(sizeof(wide) == sizeof(One) * std::size_t(N) && sizeof(One) % sizeof(float) == 0);
+    constexpr std::size_t floats = sizeof(One) / sizeof(float), blocks = floats / 4;
+    const auto* const w = reinterpret_cast<const std::byte*>(&wide);
+    for (int g = 0; 4 * g < count; ++g) {
+        const int rows = count - 4 * g < 4 ? count - 4 * g : 4;
+        std::byte* dst[4];
+        for (int r = 0; r < rows; ++r) dst[r] = reinterpret_cast<std::byte*>(&out[std::size_t(4 * g + r) * stride]);
+        for (std::size_t b = 0; b < blocks; ++b) {
+            Lanes<4>::Vector t[4], c[4];
+            for (std::size_t j = 0; j < 4; ++j) std::memcpy(&t[j], w + ((4 * b + j) * std::size_t(N) + 4 * std::size_t(g)) * 4, 16);
+            detail::transpose4(t, c);
+            for (int r = 0; r < rows; ++r) std::memcpy(dst[r] + 16 * b, &c[r], 16);
+        }
+        for (std::size_t k = 4 * blocks; k < floats; ++k) {
+            for (int r = 0; r < rows; ++r) std::memcpy(dst[r] + 4 * k, w + (k * std::size_t(N) + std::size_t(4 * g + r)) * 4, 4);
+        }
+    }
+}
 
 }  // namespace tessera::pipeline

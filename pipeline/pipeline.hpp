@@ -60,7 +60,7 @@ std::pair<int, int> validate_targets(const RenderTargets& targets);
 struct RendererOptions {
     int threads = 0;                                       ///< worker threads; 0: all cores
     int tile_size = raster::TileBins::default_tile_size;  ///< screen tile edge in pixels (a multiple of 8)
-    /// Lanes of the vertex, domain and pixel stages: 0 the CPU's native width
+    /// Lanes of the vertex, hull, domain, geometry and pixel stages: 0 the CPU's native width
     /// (native_lane_width()), 1 the one-lane stages, or 4, 8, 16. Stages without a lane form run on one lane. Every width
     /// gives the same bits.
     int lanes = 0;
@@ -87,7 +87,7 @@ public:
     int threads() const { return pool_.size(); }
     /// The edge of the screen tiles in pixels.
     int tile_size() const { return options_.tile_size; }
-    /// The vertex, domain and pixel stages' lanes (RendererOptions::lanes, 0 resolved to the native width).
+    /// The vertex, hull, domain, geometry and pixel stages' lanes (RendererOptions::lanes, 0 resolved to the native width).
     LaneWidth lanes() const { return lanes_; }
 
     /// Pixel history: while `capture` is set (and enabled), each draw appends a DrawRecord to

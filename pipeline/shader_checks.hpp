@@ -285,10 +285,10 @@ constexpr ShaderProblem geometry_problem() {
     else if constexpr (!declares_geometry<S>) return P::missing_geometry;
     else if constexpr (!declares_max_vertex_count<S>) return P::missing_max_vertex_count;
     else if constexpr (!requires { typename int_constant<S::max_vertex_count>; }) return P::max_vertex_count_type;
-    else if constexpr (!requires { typename detail::geometry_signature<decltype(&S::geometry)>::Stream; }) {
+    else if constexpr (!requires { typename detail::geometry_signature<detail::OneLaneGeometry<S>>::Stream; }) {
         return P::geometry_signature;
     } else {
-        using G = detail::geometry_signature<decltype(&S::geometry)>;
+        using G = detail::geometry_signature<detail::OneLaneGeometry<S>>;
         if constexpr (G::input_vertices < 1 || G::input_vertices > 3) return P::geometry_input_vertices;
         else if constexpr (!std::is_same_v<typename G::Input, Prev>) return P::geometry_input_type;
         else return P::none;

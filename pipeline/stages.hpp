@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -117,7 +118,10 @@ struct TessellationTypes {
 //   static constexpr int max_vertex_count;
 //   void geometry(const std::array<In, K>& primitive, XStream<Out>& stream) const;
 // with K = 1 (point), 2 (line) or 3 (triangle) vertices and XStream one of TriangleStream,
-// LineStream, PointStream. Strips it emits become lists.
+// LineStream, PointStream. Strips it emits become lists. Written once over a lane type, as
+//   template <class F> void geometry(const std::array<In<F>, K>&, XStream<Out<F>>&) const;
+// the pipeline runs it on N primitives a call (the lane Stream below); a branch becomes the
+// mask of Append and RestartStrip.
 
 /// What a geometry-stage output stream makes; the value is the vertices per primitive.
 enum class StreamTopology : std::uint8_t {
@@ -172,8 +176,17 @@ public:
         }
         ++strip_count_;
     }
+    /// Append(v) where `where` holds: the one-lane form of a lane stream's masked Append, for a
+    /// stage written once over a lane type whose branch is a mask.
+    void Append(const V& v, bool where) {
+        if (where) Append(v);
+    }
     /// Ends the current strip (HLSL's RestartStrip): the next vertex starts a new one.
     void RestartStrip() { strip_count_ = 0; }
+    /// RestartStrip() where `where` holds (the one-lane form of the lane stream's).
+    void RestartStrip(bool where) {
+        if (where) RestartStrip();
+    }
 
     /// List vertices written so far.
     std::size_t size() const { return size_; }
@@ -188,6 +201,65 @@ private:
     std::array<V, 2> last_{};  ///< the strip's last two vertices
 };
 
+/// The GS output stream of N invocations at once, for a geometry stage written over a lane type
+/// (V = T<Lanes<N>>, RebindLanes): lane i's Append and RestartStrip are those of invocation i's
+/// one-lane Stream<T<float>, T>, whose list it writes to its own part of the caller's buffer, so
+/// every invocation makes the bytes its one-lane call makes. Lanes from `live` on are padding:
+/// what they append is dropped.
+template <class V, StreamTopology T>
+    requires(lanes_of_struct<V> > 1)
+class Stream<V, T> {
+public:
+    using Vertex = V;                                     ///< the geometry stage's output, N invocations
+    using One = RebindLanes<V, float>;                    ///< one invocation's output vertex
+    using Lane = Stream<One, T>;                          ///< one invocation's stream
+    static constexpr int lanes = lanes_of_struct<V>;      ///< N
+    static constexpr StreamTopology topology = T;          ///< what the stream makes
+    static constexpr int vertices_per_primitive = int(T);  ///< 1, 2 or 3
+    /// List vertices that max_vertex_count appended vertices make in one invocation.
+    static constexpr std::size_t capacity_for(int max_vertex_count) { return Lane::capacity_for(max_vertex_count); }
+
+    /// Lane i < live writes its list at out + i * stride; stride >= capacity_for(max_vertex_count).
+    Stream(One* out, std::size_t stride, int live, int max_vertex_count, std::string_view shader)
+        : Stream(out, stride, max_vertex_count, shader, std::make_index_sequence<std::size_t(lanes)>{}) {
+        live_ = live < 0 ? 0 : live > lanes ? lanes : live;
+    }
+
+    /// Appends lane i of v to lane i's strip, for every live lane.
+    void Append(const V& v) { append(v, live_bits()); }
+    /// Appends lane i of v to lane i's strip where `where` holds: an invocation that would not
+    /// reach its Append (a branch become a mask) appends nothing.
+    void Append(const V& v, const LaneMask<lanes>& where) { append(v, where.bits() & live_bits()); }
+    /// Ends every live lane's strip.
+    void RestartStrip() { restart(live_bits()); }
+    /// Ends the strips of the lanes where `where` holds.
+    void RestartStrip(const LaneMask<lanes>& where) { restart(where.bits() & live_bits()); }
+
+    /// List vertices lane i has written so far.
+    std::size_t size(int i) const { return lanes_[std::size_t(i)].size(); }
+
+private:
+    template <std::size_t... I>
+    Stream(One* out, std::size_t stride, int max_vertex_count, std::string_view shader, std::index_sequence<I...>)
+        : lanes_{Lane(out + I * stride, max_vertex_count, shader)...} {}
+    unsigned live_bits() const { return live_ >= 32 ? ~0u : (1u << live_) - 1u; }
+    void append(const V& v, unsigned bits) {
+        if (bits == 0) return;
+        One one[lanes];
+        scatter_lanes<lanes, One>(v, live_, one);
+        for (; bits != 0; bits &= bits - 1) {
+            const int i = std::countr_zero(bits);
+            lanes_[std::size_t(i)].Append(one[i]);
+        }
+    }
+    void restart(unsigned bits) {
+        for (; bits != 0; bits &= bits - 1) lanes_[std::size_t(std::countr_zero(bits))].RestartStrip();
+    }
+
+    std::array<Lane, std::size_t(lanes)> lanes_;
+    int live_ = 0;
+};
+
 /// HLSL's TriangleStream<V>: the geometry stage emits triangle strips.
 template <class V>
 using TriangleStream = Stream<V, StreamTopology::Triangle>;
@@ -199,6 +271,18 @@ template <class V>
 using PointStream = Stream<V, StreamTopology::Point>;
 
 namespace detail {
+/// &S::geometry; where S's geometry stage is a template of the lane type (written once for one
+/// lane and N), its one-lane form &S::geometry<float>.
+template <class S>
+consteval auto one_lane_geometry() {
+    if constexpr (requires { &S::geometry; }) return &S::geometry;
+    else if constexpr (requires { &S::template geometry<float>; }) return &S::template geometry<float>;
+    else return nullptr;
+}
+/// The type of one_lane_geometry<S>().
+template <class S>
+using OneLaneGeometry = decltype(one_lane_geometry<S>());
+
 template <class M>
 struct geometry_signature;
 template <class S, class In, std::size_t K, class St>
@@ -215,13 +299,13 @@ struct geometry_signature<void (S::*)(const std::array<In, K>&, St&) const> {
 template <class S>
 concept HasGeometryStage = requires {
     { S::max_vertex_count } -> std::convertible_to<int>;
-    typename detail::geometry_signature<decltype(&S::geometry)>::Stream;
+    typename detail::geometry_signature<detail::OneLaneGeometry<S>>::Stream;
 };
 
 /// A geometry shader's types: Input (its input vertex), input_vertices (K), Stream and Out (the
 /// emitted vertex).
 template <class S>
-using GeometryTypes = detail::geometry_signature<decltype(&S::geometry)>;
+using GeometryTypes = detail::geometry_signature<detail::OneLaneGeometry<S>>;
 
 // ---------------------------------------------------------------------------------------------
 // The pixel stage.

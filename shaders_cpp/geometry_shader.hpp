@@ -30,30 +30,48 @@ struct Billboard {
                                                   glm::vec2(1.0f, 1.0f)};
 };
 
-/// The seed's billboard of `point` facing `camera`. Returns nullopt when the camera is at the
-/// point. Where the camera is straight above or below the point (forward parallel to up), the
-/// right vector is taken from forward x (0, 0, 1) instead of leaving it NaN.
-inline std::optional<Billboard> billboard(const glm::vec3& point, const glm::vec3& camera) {
+/// The billboards of one point or N (V a 3-vector of one lane or N), and where they exist.
+template <class V>
+struct BillboardLanes {
+    std::array<V, 4> corners;                   ///< world space, in strip order (Billboard's)
+    pipeline::Mask<pipeline::LaneOf<V>> made;  ///< false where the camera is at the point; those corners are finite but meaningless
+};
+
+/// The seed's billboard of `point` facing `camera`, on one lane or N. Where the camera is at the
+/// point there is none (`made` false): that lane computes on a stand-in direction, so no NaN.
+/// Where the camera is straight above or below the point (forward parallel to up), the right
+/// vector is taken from forward x (0, 0, 1) instead of leaving it NaN.
+template <pipeline::LaneVector<3> V>
+BillboardLanes<V> billboard_lanes(const V& point, const V& camera) {
     using namespace pipeline::hlsl;
+    using F = pipeline::LaneOf<V>;
     // "Finds the forward vector relative to where the quad should point by taking the camera's
     // position away from the position of the point and normalizing the result."
-    const glm::vec3 towards = point - camera;
-    const float f2 = dot(towards, towards);
-    if (!(f2 > 0.0f)) return std::nullopt;
-    const glm::vec3 forward = towards * rsqrt(f2);
+    const V towards = point - camera;
+    const F f2 = dot(towards, towards);
+    const pipeline::Mask<F> made = f2 > 0.0f;
+    const V forward = select(made, V(towards * rsqrt(select(made, f2, F(1.0f)))), V(glm::vec3(0.0f, 0.0f, 1.0f)));
     // "Finds the right vector ... by taking the cross product of the forward vector and the
     // global up vector (0,1,0) and normalizing the result. Divides the right vector by ten to
     // make a small quad."
-    glm::vec3 right = cross(forward, glm::vec3(0.0f, 1.0f, 0.0f));
-    if (!(dot(right, right) > 1e-12f)) right = cross(forward, glm::vec3(0.0f, 0.0f, 1.0f));
-    right = normalize(right) / 10.0f;
+    const V across = cross(forward, V(glm::vec3(0.0f, 1.0f, 0.0f)));
+    V right = select(dot(across, across) > 1e-12f, across, V(cross(forward, V(glm::vec3(0.0f, 0.0f, 1.0f)))));
+    right = V(normalize(right) / 10.0f);
     // "Finds the up vector ... by taking the cross product of the forward vector and the right
     // vector and normalizing the result. Divides the up vector by ten to make a small quad."
-    const glm::vec3 up = normalize(cross(forward, right)) / 10.0f;
+    const V up = V(normalize(cross(forward, right)) / 10.0f);
     // "Defines the four corners of the quad by taking the point position and either adding or
     // subtracting the up and right vector." In a left-handed world `right` points to the
     // viewer's left and `up` down, so p + right - up is the top-left corner.
-    return Billboard{{point + right - up, point - right - up, point + right + up, point - right + up}};
+    return {{V(point + right - up), V(point - right - up), V(point + right + up), V(point - right + up)}, made};
+}
+
+/// The seed's billboard of `point` facing `camera` (billboard_lanes on one lane). Returns
+/// nullopt when the camera is at the point.
+inline std::optional<Billboard> billboard(const glm::vec3& point, const glm::vec3& camera) {
+    const BillboardLanes<glm::vec3> quad = billboard_lanes(point, camera);
+    if (!quad.made) return std::nullopt;
+    return Billboard{quad.corners};
 }
 
 /// The seed's GeometryShader: every snow point becomes a camera-facing, snowflake-textured quad
@@ -85,15 +103,16 @@ struct GeometryShader {
         return {pipeline::Vec3<F>(in.position), pipeline::Vec2<F>(in.tex), pipeline::Vec3<F>(in.normal)};
     }
 
-    /// The geometry shader: "Receives the camera's position through a vector", builds the
-    /// billboard (see billboard()), then "multiplies these position values by the world, view and
-    /// projection matrices and streams the output".
-    void geometry(const std::array<VertexIn, 1>& point, pipeline::TriangleStream<PixelIn>& out) const {
-        const std::optional<Billboard> quad = billboard(point[0].position, camera.camera_position);
-        if (!quad) return;
+    /// The geometry shader (one point or N): "Receives the camera's position through a vector",
+    /// builds the billboard (see billboard_lanes()), then "multiplies these position values by
+    /// the world, view and projection matrices and streams the output". A point without a
+    /// billboard emits nothing (the mask of Append).
+    template <class F>
+    void geometry(const std::array<VertexInT<F>, 1>& point, pipeline::TriangleStream<PixelInT<F>>& out) const {
+        const auto quad = billboard_lanes(point[0].position, pipeline::Vec3<F>(camera.camera_position));
         for (int i = 0; i < 4; ++i) {
-            const glm::vec4 position = to_clip(matrices, quad->corners[std::size_t(i)]);
-            out.Append({position, Billboard::tex[std::size_t(i)], position});
+            const pipeline::Vec4<F> position = to_clip(matrices, quad.corners[std::size_t(i)]);
+            out.Append({position, pipeline::Vec2<F>(Billboard::tex[std::size_t(i)]), position}, quad.made);
         }
         out.RestartStrip();
     }

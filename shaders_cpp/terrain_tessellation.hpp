@@ -104,8 +104,11 @@ struct TerrainTessellation {
         return {pipeline::Vec3<F>(in.position), pipeline::Vec2<F>(in.tex), pipeline::Vec3<F>(in.normal)};
     }
 
-    /// The hull shader, per control point: passes the patch through.
-    ControlPoint hull(const InputPatch& patch, int id) const { return patch[std::size_t(id)]; }
+    /// The hull shader, per control point (of one patch or N): passes the patch through.
+    template <class F>
+    VertexInT<F> hull(const pipeline::InputPatch<VertexInT<F>, 4>& patch, int id) const {
+        return patch[std::size_t(id)];
+    }
 
     /// The hull shader's patch-constant function (one patch or N): each edge's and the centre's
     /// factor from its distance to the camera; all 0 (the tessellator culls the patch) outside

@@ -49,28 +49,29 @@ enum class TangentRule : std::uint8_t {
     Seed,
 };
 
-/// An orthonormal frame on a face.
-struct TangentFrame {
-    glm::vec3 normal;    ///< unit: the normal map's y
-    glm::vec3 tangent;   ///< unit: the normal map's x
-    glm::vec3 binormal;  ///< unit: the normal map's z
+/// An orthonormal frame on a face (or N faces: F the lane type).
+template <class F>
+struct TangentFrameT {
+    pipeline::Vec3<F> normal;    ///< unit: the normal map's y
+    pipeline::Vec3<F> tangent;   ///< unit: the normal map's x
+    pipeline::Vec3<F> binormal;  ///< unit: the normal map's z
 };
+using TangentFrame = TangentFrameT<float>;  ///< one face
 
-/// The unit normal of the triangle p0 p1 p2, cross(p1 - p0, p2 - p1) normalised ("finds the
-/// vector representing the line between the first and second vertex ... and the second and
-/// third vertex ... the normal of the triangle by finding the cross product"); for a zero-area
-/// triangle `fallback` normalised, and (0, 1, 0) if that is zero too.
-inline glm::vec3 face_normal(const std::array<glm::vec3, 3>& p, glm::vec3 fallback) {
+/// The unit normal of the triangle p0 p1 p2 (or N triangles), cross(p1 - p0, p2 - p1) normalised
+/// ("finds the vector representing the line between the first and second vertex ... and the
+/// second and third vertex ... the normal of the triangle by finding the cross product"); for a
+/// zero-area triangle `fallback` normalised, and (0, 1, 0) if that is zero too.
+template <pipeline::LaneVector<3> V>
+V face_normal(const std::array<V, 3>& p, const V& fallback) {
     using namespace pipeline::hlsl;
+    using F = pipeline::LaneOf<V>;
     constexpr float tiny = 1e-30f;
-    glm::vec3 normal = cross(p[1] - p[0], p[2] - p[1]);
-    float n2 = dot(normal, normal);
-    if (!(n2 > tiny)) {
-        normal = fallback;
-        n2 = dot(normal, normal);
-        if (!(n2 > tiny)) return glm::vec3(0.0f, 1.0f, 0.0f);
-    }
-    return normal * rsqrt(n2);
+    const V face = cross(V(p[1] - p[0]), V(p[2] - p[1]));
+    const F face2 = dot(face, face), fallback2 = dot(fallback, fallback);
+    const pipeline::Mask<F> has_face = face2 > tiny;
+    const V from_fallback = select(fallback2 > tiny, V(fallback * rsqrt(fallback2)), V(glm::vec3(0.0f, 1.0f, 0.0f)));
+    return select(has_face, V(face * rsqrt(face2)), from_fallback);
 }
 
 /// TangentRule::Plane: tangent = normalize(world * +x), binormal = normalize(world * +z), normal
@@ -84,16 +85,17 @@ inline TangentFrame plane_tangent_frame(const glm::mat4& world) {
     return {unit_or_zero(cross(binormal, tangent)), tangent, binormal};
 }
 
-/// TangentRule::Seed for the triangle p0 p1 p2: the face normal (face_normal), then "finds the
-/// binormal by taking the cross product of the normal and of the up vector (0,1,0)" (normalised;
-/// +z where the normal is parallel to up) and "the tangent by taking the cross product of the
-/// normal and of the binormal". Never NaN for finite input.
-inline TangentFrame seed_tangent_frame(const std::array<glm::vec3, 3>& p, glm::vec3 fallback) {
+/// TangentRule::Seed for the triangle p0 p1 p2 (or N triangles): the face normal (face_normal),
+/// then "finds the binormal by taking the cross product of the normal and of the up vector
+/// (0,1,0)" (normalised; +z where the normal is parallel to up) and "the tangent by taking the
+/// cross product of the normal and of the binormal". Never NaN for finite input.
+template <pipeline::LaneVector<3> V>
+TangentFrameT<pipeline::LaneOf<V>> seed_tangent_frame(const std::array<V, 3>& p, const V& fallback) {
     using namespace pipeline::hlsl;
-    const glm::vec3 normal = face_normal(p, fallback);
-    glm::vec3 binormal = cross(normal, glm::vec3(0.0f, 1.0f, 0.0f));
-    const float b2 = dot(binormal, binormal);
-    binormal = b2 > 1e-30f ? binormal * rsqrt(b2) : glm::vec3(0.0f, 0.0f, 1.0f);
+    const V normal = face_normal(p, fallback);
+    const V across = cross(normal, V(glm::vec3(0.0f, 1.0f, 0.0f)));
+    const auto b2 = dot(across, across);
+    const V binormal = select(b2 > 1e-30f, V(across * rsqrt(b2)), V(glm::vec3(0.0f, 0.0f, 1.0f)));
     // Both are unit and orthogonal, so the tangent is unit too.
     return {normal, cross(normal, binormal), binormal};
 }
@@ -165,16 +167,22 @@ struct TessellationQuadShader : TerrainTessellation {
                 to_light_clip(light_matrices, point4(p.world))};
     }
 
-    /// The geometry shader: each triangle unchanged, with the normal map's frame (tangent_rule).
-    void geometry(const std::array<DomainOut, 3>& tri, pipeline::TriangleStream<PixelIn>& out) const {
-        const TangentFrame frame =
-            tangent_rule == TangentRule::Plane
-                ? plane_tangent_frame(matrices.world)
-                : seed_tangent_frame({tri[0].position3D, tri[1].position3D, tri[2].position3D},
-                                     tri[0].normal + tri[1].normal + tri[2].normal);
+    /// The geometry shader (one triangle or N): each triangle unchanged, with the normal map's
+    /// frame (tangent_rule).
+    template <class F>
+    void geometry(const std::array<DomainOutT<F>, 3>& tri, pipeline::TriangleStream<PixelInT<F>>& out) const {
+        using Vec3 = pipeline::Vec3<F>;
+        TangentFrameT<F> frame;
+        if (tangent_rule == TangentRule::Plane) {
+            const TangentFrame plane = plane_tangent_frame(matrices.world);
+            frame = {Vec3(plane.normal), Vec3(plane.tangent), Vec3(plane.binormal)};
+        } else {
+            frame = seed_tangent_frame<Vec3>({tri[0].position3D, tri[1].position3D, tri[2].position3D},
+                                             Vec3(tri[0].normal + tri[1].normal + tri[2].normal));
+        }
         // "Streams the output position, texture, colour and position3D of the three vertices.
         // These are the same as the input."
-        for (const DomainOut& v : tri) {
+        for (const DomainOutT<F>& v : tri) {
             out.Append({v.position, v.tex, frame.normal, frame.tangent, frame.binormal, v.position3D,
                         v.light_view_position});
         }

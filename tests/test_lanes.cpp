@@ -587,7 +587,7 @@ TEMPLATE_TEST_CASE_SIG("The terrain's domain stages on lanes match their one-lan
     }
 }
 
-TEMPLATE_TEST_CASE_SIG("The terrain's patch-constant stage on lanes matches its one-lane calls, culled lanes included",
+TEMPLATE_TEST_CASE_SIG("The terrain's hull stage on lanes (control points, patch constants) matches its one-lane calls, culled lanes included",
                        "[lanes][shaders][tessellation]", ((int N), N), 4, 8, 16) {
     const auto width = pipeline::LaneWidth(N);
     Floats f;
@@ -615,34 +615,156 @@ TEMPLATE_TEST_CASE_SIG("The terrain's patch-constant stage on lanes matches its 
         }
         return p;
     };
+    static_assert(pipeline::HasLaneHullStage<shaders::TessellationQuadShader, shaders::VertexIn, N>);
     int culled = 0, near = 0, far = 0;
     for (const int count : {1, N - 1, N, N + 3, 3 * N + 5, 40 * N}) {
         std::vector<Patch> patches;
         for (int i = 0; i < count; ++i) patches.push_back(random_patch());
         if (patches.empty()) continue;
+        using Output = shaders::TerrainTessellation::OutputPatch;
         std::vector<Factors> wide(patches.size() + 1);
+        std::vector<Output> outputs(patches.size() + 1);
         std::memset(static_cast<void*>(wide.data()), 0x5a, wide.size() * sizeof(Factors));
-        pipeline::run_patch_constant_stage<shaders::TessellationQuadShader, shaders::VertexIn>(
+        std::memset(static_cast<void*>(outputs.data()), 0x5a, outputs.size() * sizeof(Output));
+        pipeline::run_hull_stage<shaders::TessellationQuadShader, shaders::VertexIn>(
             width, terrain, patches.size(), [&](std::size_t p, int i) -> const shaders::VertexIn& { return patches[p][std::size_t(i)]; },
-            wide.data());
-        int mismatches = 0;
+            outputs.data(), wide.data());
+        int mismatches = 0, hull_mismatches = 0;
         for (std::size_t i = 0; i < patches.size(); ++i) {
             const Factors one = terrain.patch_constants(patches[i]);
             mismatches += std::memcmp(&one, &wide[i], sizeof one) != 0;
+            for (int c = 0; c < 4; ++c) {
+                const shaders::VertexIn point = terrain.hull(patches[i], c);
+                hull_mismatches += std::memcmp(&point, &outputs[i][std::size_t(c)], sizeof point) != 0;
+            }
             culled += one.edges[0] == 0.0f;
             near += one.inside[0] == terrain.tessellation.near_factor;
             far += one.inside[0] == terrain.tessellation.far_factor;
         }
         INFO(count << " patches, lanes " << N);
         CHECK(mismatches == 0);
+        CHECK(hull_mismatches == 0);
         // The last batch's padding lanes are not stored.
-        const std::vector<unsigned char> untouched(sizeof(Factors), 0x5a);
+        const std::vector<unsigned char> untouched(sizeof(Output), 0x5a);
         CHECK(std::memcmp(&wide[patches.size()], untouched.data(), sizeof(Factors)) == 0);
+        CHECK(std::memcmp(&outputs[patches.size()], untouched.data(), sizeof(Output)) == 0);
     }
     // Every kind of patch was met.
     CHECK(culled > 0);
     CHECK(near > 0);
     CHECK(far > 0);
+}
+
+/// The geometry stage of `shader` over `inputs` (K per primitive) on `width` lanes, its lists
+/// and sizes byte-compared with the one-lane stage's (every slot, the unwritten ones included);
+/// returns the list vertices emitted.
+template <class Shader>
+std::size_t check_geometry_lanes(const Shader& shader, pipeline::LaneWidth width,
+                                 const std::vector<typename pipeline::GeometryTypes<Shader>::Input>& inputs) {
+    using G = pipeline::GeometryTypes<Shader>;
+    using Out = typename G::Out;
+    static_assert(pipeline::HasLaneGeometryStage<Shader, 16>);
+    constexpr std::size_t k = std::size_t(G::input_vertices);
+    constexpr std::size_t capacity = G::Stream::capacity_for(Shader::max_vertex_count);
+    const std::size_t count = inputs.size() / k;
+    const auto run = [&](pipeline::LaneWidth w, std::vector<Out>& emitted, std::vector<std::uint32_t>& sizes) {
+        emitted.resize(count * capacity + 1);
+        sizes.assign(count + 1, 0xdeadu);
+        std::memset(static_cast<void*>(emitted.data()), 0x5a, emitted.size() * sizeof(Out));
+        pipeline::run_geometry_stage(
+            w, shader, count, [&](std::size_t p, int j) -> const typename G::Input& { return inputs[p * k + std::size_t(j)]; },
+            emitted.data(), sizes.data());
+    };
+    std::vector<Out> one, wide;
+    std::vector<std::uint32_t> one_sizes, wide_sizes;
+    run(pipeline::LaneWidth::one, one, one_sizes);
+    run(width, wide, wide_sizes);
+    INFO(pipeline::shader_name<Shader>() << ", lanes " << int(width) << ", " << count << " primitives");
+    CHECK(one_sizes == wide_sizes);
+    CHECK(std::memcmp(one.data(), wide.data(), one.size() * sizeof(Out)) == 0);
+    std::size_t emitted = 0;
+    for (std::size_t p = 0; p < count; ++p) emitted += one_sizes[p];
+    return emitted;
+}
+
+/// A geometry stage over lanes whose branches are masks: a point with x > 0 emits a triangle,
+/// one with y > 0 a second (a strip restarted only where x > 2), and one with z > 0 two more
+/// vertices than its maxvertexcount of 5 allows.
+struct MaskedStrips {
+    static constexpr const char* name = "MaskedStrips";  ///< for the error message
+    static constexpr int max_vertex_count = 5;  ///< [maxvertexcount(5)]
+    template <class F>
+    void geometry(const std::array<shaders::VertexInT<F>, 1>& point, pipeline::TriangleStream<shaders::VertexInT<F>>& out) const {
+        const shaders::VertexInT<F>& p = point[0];
+        for (int i = 0; i < 3; ++i) out.Append(p, p.position.x > 0.0f);
+        out.RestartStrip(p.position.x > 2.0f);
+        out.Append(p, p.position.y > 0.0f);
+        out.Append(p, p.position.y > 0.0f);
+        for (int i = 0; i < 2; ++i) out.Append(p, p.position.z > 0.0f);
+    }
+};
+
+TEMPLATE_TEST_CASE_SIG("The geometry stages on lanes match their one-lane calls, masked appends and tails included",
+                       "[lanes][shaders][geometry]", ((int N), N), 4, 8, 16) {
+    const auto width = pipeline::LaneWidth(N);
+    Floats f;
+    // The snow: the canonical points, the camera at a point, straight above and below points.
+    const scene::Camera camera;
+    shaders::GeometryShader snow;
+    snow.matrices.view = camera.view();
+    snow.matrices.projection = camera.projection();
+    snow.camera.camera_position = camera.position();
+    std::vector<shaders::VertexIn> points;
+    for (const scene::MeshVertex& v : scene::snow_mesh(0.0f).vertices) points.push_back(snow.vertex(v));
+    points.resize(std::size_t(3 * N + 5));
+    points[1].position = camera.position();
+    points[std::size_t(N)].position = camera.position() + glm::vec3(0.0f, 3.0f, 0.0f);
+    points[std::size_t(N) + 1].position = camera.position() - glm::vec3(0.0f, 2.0f, 0.0f);
+    for (const std::size_t count : {std::size_t(1), std::size_t(N - 1), std::size_t(N), points.size()}) {
+        const std::vector<shaders::VertexIn> some(points.begin(), points.begin() + std::ptrdiff_t(count));
+        const std::size_t emitted = check_geometry_lanes(snow, width, some);
+        // Six list vertices a billboard, none where the camera is at the point.
+        CHECK(emitted == 6 * (count > 1 ? count - 1 : count));
+    }
+    // The terrain, both frames, on random triangles with zero-area ones and a zero fallback.
+    shaders::TessellationQuadShader terrain;
+    terrain.matrices.world = glm::mat4(1.0f, 0.1f, 0.0f, 0.0f, -0.2f, 0.9f, 0.3f, 0.0f, 0.0f, 0.1f, 1.1f, 0.0f, 0.5f,
+                                       -1.0f, 2.0f, 1.0f);
+    std::vector<shaders::TessellationQuadShader::DomainOut> corners(3 * std::size_t(2 * N + 3));
+    for (auto& c : corners) {
+        fill(c.position, f, -2.0f, 2.0f);
+        fill(c.tex, f, 0.0f, 1.0f);
+        fill(c.normal, f, -1.0f, 1.0f);
+        fill(c.position3D, f, -2.0f, 2.0f);
+        fill(c.light_view_position, f, -1.0f, 1.0f);
+    }
+    corners[4].position3D = corners[5].position3D = corners[3].position3D;  // triangle 1 has no area
+    corners[7].position3D = corners[6].position3D;                          // nor triangle 2, nor normals
+    corners[8].position3D = corners[6].position3D;
+    corners[6].normal = corners[7].normal = corners[8].normal = glm::vec3(0.0f);
+    corners[9].position3D = glm::vec3(0.0f);  // triangle 3 lies in the xz plane: its normal is +-y
+    corners[10].position3D = glm::vec3(1.0f, 0.0f, 0.0f);
+    corners[11].position3D = glm::vec3(0.0f, 0.0f, 1.0f);
+    for (const auto rule : {shaders::TangentRule::Plane, shaders::TangentRule::Seed}) {
+        terrain.tangent_rule = rule;
+        CHECK(check_geometry_lanes(terrain, width, corners) == corners.size());
+    }
+    // Masked appends and restarts: each lane's strips are its own.
+    MaskedStrips masked;
+    std::vector<shaders::VertexIn> inputs(std::size_t(2 * N + 1));
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+        inputs[i] = {glm::vec3(float(i % 4), float(i % 3) - 1.0f, -1.0f), glm::vec2(float(i)), glm::vec3(0.0f)};
+    }
+    CHECK(check_geometry_lanes(masked, width, inputs) > 0);
+    // An invocation past its maxvertexcount is an error naming the shader, on lanes as on one.
+    inputs[std::size_t(N) + 1].position = glm::vec3(1.0f);  // 3 + 2 + 2 vertices
+    std::vector<shaders::VertexIn> emitted(inputs.size() * 9);
+    std::vector<std::uint32_t> sizes(inputs.size());
+    const auto corner = [&](std::size_t p, int) -> const shaders::VertexIn& { return inputs[p]; };
+    for (const auto w : {pipeline::LaneWidth::one, width}) {
+        CHECK_THROWS_WITH(pipeline::run_geometry_stage(w, masked, inputs.size(), corner, emitted.data(), sizes.data()),
+                          Catch::Contains("MaskedStrips") && Catch::Contains("maxvertexcount of 5"));
+    }
 }
 
 /// The vertex stage of `shader` over vertices[shade[i]] on `width` lanes (2 threads, pieces of
