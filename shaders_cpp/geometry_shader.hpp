@@ -75,8 +75,11 @@ inline std::optional<Billboard> billboard(const glm::vec3& point, const glm::vec
 }
 
 /// The seed's GeometryShader: every snow point becomes a camera-facing, snowflake-textured quad
-/// whose texels of alpha below 0.5 are discarded.
-struct GeometryShader {
+/// whose texels of alpha below 0.5 are discarded. SnowflakeSampler: the snowflake's sampler,
+/// fixed at compile time by default (GeometryShader); pipeline::SamplerState makes it run-time
+/// state.
+template <class SnowflakeSampler = TrilinearSampler<pipeline::TextureAddressMode::Clamp>>
+struct GeometryShaderWith {
     static constexpr const char* name = "GeometryShader";  ///< for error messages (pipeline::shader_name)
     static constexpr int max_vertex_count = 4;  ///< [maxvertexcount(4)]: one 4-vertex strip per point
 
@@ -94,7 +97,7 @@ struct GeometryShader {
     CameraBuffer camera;    ///< "Camera position"
     pipeline::TextureView texture;  ///< the snowflake
     /// The snowflake's: trilinear, clamp.
-    pipeline::SamplerState sampler = trilinear_sampler(pipeline::TextureAddressMode::Clamp);
+    SnowflakeSampler sampler{};
 
     /// The vertex shader: "Alters nothing but is a necessary part of the shader pipeline."
     template <MeshVertexLanes V>
@@ -141,6 +144,9 @@ struct GeometryShader {
         detail::require_sampler(name, "the snowflake sampler", sampler);
     }
 };
+
+/// The scene's snow: the snowflake's sampler trilinear, clamp, fixed at compile time.
+using GeometryShader = GeometryShaderWith<>;
 
 /// The snow in the depth pass: GeometryShader's vertex and geometry stages and alpha clip,
 /// writing z / w as grey like the DepthShader.

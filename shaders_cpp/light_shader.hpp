@@ -72,8 +72,8 @@ struct LightShader {
     CameraBuffer camera;    ///< "Camera position"
     LightBuffer lights;     ///< the pixel shader's light buffer
     pipeline::TextureView texture;  ///< docs/scene.md: plain white (bind a white texture)
-    /// The texture's: trilinear, wrap.
-    pipeline::SamplerState sampler = trilinear_sampler(pipeline::TextureAddressMode::Wrap);
+    /// The texture's: trilinear, wrap (fixed at compile time).
+    TrilinearSampler<pipeline::TextureAddressMode::Wrap> sampler;
 
     /// The vertex shader: clip and world positions, the world normal and the view direction.
     template <MeshVertexLanes V>

@@ -25,8 +25,10 @@
 namespace tessera::shaders {
 
 /// The seed's ShadowShader: the cube, lit by light 0 where light 0's shadow map sees it and by
-/// the ambient colour only where it does not.
-struct ShadowShader {
+/// the ambient colour only where it does not. TextureSampler: the texture's sampler, fixed at
+/// compile time by default (ShadowShader); pipeline::SamplerState makes it run-time state.
+template <class TextureSampler = TrilinearSampler<pipeline::TextureAddressMode::Wrap>>
+struct ShadowShaderWith {
     static constexpr const char* name = "ShadowShader";  ///< for error messages (pipeline::shader_name)
 
     /// The vertex shader's "Light position".
@@ -61,7 +63,7 @@ struct ShadowShader {
     ShadowMap shadow;                  ///< light 0's map, sampler and bias; nothing bound: all lit
     pipeline::TextureView texture;  ///< docs/scene.md: plain white (bind a white texture)
     /// The texture's: trilinear, wrap.
-    pipeline::SamplerState sampler = trilinear_sampler(pipeline::TextureAddressMode::Wrap);
+    TextureSampler sampler{};
 
     /// The vertex shader: clip position, light 0's clip position, world normal, light vector.
     template <MeshVertexLanes V>
@@ -132,5 +134,8 @@ struct ShadowShader {
     }
 
 };
+
+/// The scene's cube: its texture's sampler trilinear, wrap, fixed at compile time.
+using ShadowShader = ShadowShaderWith<>;
 
 }  // namespace tessera::shaders

@@ -129,7 +129,7 @@ TEST_CASE("GeometryShader end to end: a flake's opaque middle is drawn, its clea
     flake.clear(glm::vec4(0.0f));
     for (int y = 1; y < 3; ++y)
         for (int x = 1; x < 3; ++x) flake.store(x, y, glm::vec4(1.0f));
-    GeometryShader s;
+    shaders::GeometryShaderWith<pipeline::SamplerState> s;  // point sampling: exact texels
     s.texture = flake;
     s.sampler = shaders::point_clamp_sampler();
     s.camera.camera_position = glm::vec3(0.0f);

@@ -192,7 +192,7 @@ struct ShadowScene {
 
     /// Pass 3: the floor from above with the ShadowShader.
     test::ShaderTarget floor_pass(const shaders::ShadowMap& shadow) {
-        ShadowShader s;
+        shaders::ShadowShaderWith<pipeline::SamplerState> s;  // point sampling: exactly white
         s.matrices.view = glm::lookAt(glm::vec3(0, 10, 0), glm::vec3(0, 0, 0), glm::vec3(0, 0, 1));
         s.matrices.projection = glm::ortho(-5.0f, 5.0f, -5.0f, 5.0f, 1.0f, 20.0f);
         s.light_matrices = {light_view, light_projection};
