@@ -79,15 +79,19 @@ struct FrontEndScratch {
     raster::ClipBuffer clip;          ///< the clipper's polygons
     TessellatorOutput tessellated;    ///< one patch's domain points and primitives, when not a stored pattern
     std::vector<std::byte> domain_out;  ///< one patch's domain-stage outputs
-    std::vector<std::byte> emitted;     ///< one batch's geometry-stage outputs (geometry_batch primitives)
+    std::vector<std::byte> emitted;     ///< one batch's geometry-stage outputs (geometry_batch_bytes at most)
     std::vector<std::byte> hull_out;    ///< one chunk's hull-stage output patches
     std::vector<std::byte> constants;   ///< one chunk's patch constants
     std::vector<std::byte> prepared;    ///< one patch's domain points prepared (PreparedVertex)
     std::vector<std::byte> snapped;     ///< the same points snapped (raster::SnappedVertex)
 };
 
-/// Primitives a geometry-stage batch takes: the lane calls' outputs, waiting for setup in order.
+/// Primitives a geometry-stage batch takes at most: the lane calls' outputs, waiting for setup
+/// in order.
 inline constexpr std::size_t geometry_batch = 64;
+/// The most bytes of output a geometry-stage batch holds: a large maxvertexcount makes the
+/// batch smaller (down to one primitive) rather than the scratch buffer large.
+inline constexpr std::size_t geometry_batch_bytes = std::size_t(256) << 10;
 
 /// One chunk's output: its primitives set up, merged in chunk order after the front end.
 struct FrontEndChunk {
@@ -404,11 +408,14 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
                                             std::to_string(k));
             }
             constexpr std::size_t capacity = G::Stream::capacity_for(Shader::max_vertex_count);
+            constexpr std::size_t batch =
+                capacity == 0 ? geometry_batch
+                              : std::clamp<std::size_t>(geometry_batch_bytes / (capacity * sizeof(Last)), 1, geometry_batch);
             constexpr int out_per = G::Stream::vertices_per_primitive;
-            Last* const emitted = scratch_array<Last>(scratch.emitted, geometry_batch * capacity);
-            std::uint32_t sizes[geometry_batch];
-            for (std::size_t b = 0; b < count; b += geometry_batch) {
-                const std::size_t n = std::min(geometry_batch, count - b);
+            Last* const emitted = scratch_array<Last>(scratch.emitted, batch * capacity);
+            std::uint32_t sizes[batch];
+            for (std::size_t b = 0; b < count; b += batch) {
+                const std::size_t n = std::min(batch, count - b);
                 run_geometry_stage(
                     lanes, shader, n, [&](std::size_t p, int j) -> const T& { return corner(b + p, j); }, emitted, sizes);
                 for (std::size_t p = 0; p < n; ++p) {

@@ -1,6 +1,7 @@
 // Hull, tessellator and domain stages, and the geometry stage with its streams, through draw().
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 #include <vector>
 
@@ -46,6 +47,14 @@ struct PointToQuad {
     }
     glm::vec4 pixel(const PositionVertex&) const { return glm::vec4(1.0f); }
 };
+
+/// PointToQuad with room for 20,000 vertices a point: its list does not fit a batch of the
+/// front end's geometry_batch_bytes, so each batch is one point.
+struct RoomyPointToQuad : PointToQuad {
+    static constexpr int max_vertex_count = 20000;
+};
+static_assert(pipeline::TriangleStream<PositionVertex>::capacity_for(RoomyPointToQuad::max_vertex_count) *
+                  sizeof(PositionVertex) > pipeline::geometry_batch_bytes);
 
 struct EmitsNothing {
     static constexpr int max_vertex_count = 3;
@@ -109,6 +118,25 @@ TEST_CASE("a geometry stage expands points into quads", "[stages]") {
     CHECK(c.max() == 1);
     CHECK(c.at(4, 4) == 1);   // around (4, 4) in pixels
     CHECK(c.at(12, 12) == 1);
+}
+
+TEST_CASE("a geometry stage with a large maxvertexcount draws what one with a small one does", "[stages]") {
+    std::vector<PositionVertex> points;
+    for (int i = 0; i < 70; ++i) {
+        points.push_back({{-0.9f + 0.025f * float(i), 0.8f - 0.02f * float(i % 7), 0.5f, 1.0f}});
+    }
+    pipeline::Renderer r;
+    Target small(64, 64), roomy(64, 64);
+    const auto a = r.draw(PointToQuad{0.05f}, std::span<const PositionVertex>(points),
+                          counting(64, 64, {pipeline::Topology::PointList, 0}), small.targets);
+    RoomyPointToQuad big;
+    big.half = 0.05f;
+    const auto b = r.draw(big, std::span<const PositionVertex>(points),
+                          counting(64, 64, {pipeline::Topology::PointList, 0}), roomy.targets);
+    CHECK(a.geometry_out == 140);
+    CHECK(b.geometry_out == 140);
+    CHECK(test::read_counts(small.surface).total() > 0);
+    CHECK(std::ranges::equal(small.surface.bytes(), roomy.surface.bytes()));
 }
 
 TEST_CASE("a geometry stage that emits nothing draws nothing", "[stages]") {
