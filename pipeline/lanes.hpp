@@ -527,6 +527,7 @@ using RebindLanes = typename rebind_lanes<T, F>::type;  ///< T<F>, or void
 /// N for a stage struct T<Lanes<N>>, 0 for anything else (one lane included).
 template <class T>
 inline constexpr int lanes_of_struct = 0;
+/// N for T<Lanes<N>>.
 template <template <class> class T, int N>
 inline constexpr int lanes_of_struct<T<Lanes<N>>> = N;
 
