@@ -160,6 +160,19 @@ inline void TileDepth::prefetch(const raster::Rect& rect) const {
     if (target) prefetch_tile(*target, rect);
 }
 
+/// How many primitives ahead of the one rasterized a tile's loop requests setups and planes
+/// (prefetch_primitive).
+inline constexpr std::size_t primitive_prefetch_distance = 4;
+
+/// Requests binned primitive `p`'s setup (both of its cache lines) and the start of its planes
+/// before its turn: the front end set them up a whole draw earlier, so a tile's loop over
+/// small triangles otherwise waits on memory at each one's bounds and z plane.
+inline void prefetch_primitive(const raster::BinnedPrimitive& p) {
+    __builtin_prefetch(p.setup);
+    __builtin_prefetch(reinterpret_cast<const std::byte*>(p.setup) + 64);
+    __builtin_prefetch(p.planes);
+}
+
 /// The four lanes of plane `plane` (a + b l1 + c l2) of `planes` at a quad's barycentrics.
 inline Lanes<4> eval_plane_quad(const float* planes, int plane, const raster::QuadFragment& q) {
     Lanes<4> l1, l2;
@@ -641,7 +654,11 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
     const auto flush = [&] {
         pixels_shaded += Kernel::template run<Shader, PixelIn, N>(shader, state, targets, depth, batch);
     };
-    for (const raster::BinnedPrimitive& binned : primitives) {
+    for (std::size_t p = 0; p < primitives.size(); ++p) {
+        if (p + detail::primitive_prefetch_distance < primitives.size()) {
+            detail::prefetch_primitive(primitives[p + detail::primitive_prefetch_distance]);
+        }
+        const raster::BinnedPrimitive& binned = primitives[p];
         const float* planes = binned.planes;
         // Small triangles pixel by pixel where four doubles are one register (SmallTriangles).
         constexpr auto small = N >= 8 ? raster::SmallTriangles::pixels : raster::SmallTriangles::blocks;
