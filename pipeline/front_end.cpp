@@ -22,6 +22,9 @@ bool project_defined(const float* clip_position, const raster::Viewport& viewpor
 
 /// The edges a triangle that no plane cut has in the wireframe outline: all three.
 constexpr unsigned whole_outline = 7u;
+/// The shortest run of triangles set_up_prepared_triangles sets up in lanes (eight a call):
+/// shorter ones cost less one by one.
+constexpr std::size_t min_triangles_in_lanes = 4;
 }  // namespace
 
 PreparedVertex prepare_vertex(const float* clip_position, const raster::Viewport& viewport,
@@ -47,6 +50,39 @@ void clip_and_setup_prepared(const float* const (&vertices)[3], const PreparedVe
         return;
     }
     clip_and_setup(std::span<const float* const>(vertices), stride, primitive_id, viewport, band, scratch, out, counters);
+}
+
+void set_up_prepared_triangles(std::span<const std::uint32_t> indices, const float* vertices, int stride,
+                               const PreparedVertex* prepared, std::span<const raster::SnappedVertex> snapped,
+                               std::uint32_t primitive_id, const raster::Viewport& viewport,
+                               const raster::GuardBand& band, raster::ClipBuffer& scratch, raster::SetupBuffer& out,
+                               FrontEndCounters& counters) {
+    const std::size_t floats = std::size_t(stride);
+    std::size_t run = 0;  // the first index of the run of unclipped triangles
+    const auto set_up_run = [&](std::size_t end) {
+        if (end - run >= 3 * min_triangles_in_lanes) {
+            out.add_triangles(snapped, indices.subspan(run, end - run), vertices + 4, floats, primitive_id);
+            return;
+        }
+        for (std::size_t i = run; i < end; i += 3) {  // too few for the lanes (a billboard's two)
+            const raster::ScreenVertex v[3] = {prepared[indices[i]].screen, prepared[indices[i + 1]].screen,
+                                               prepared[indices[i + 2]].screen};
+            const float* const a[3] = {vertices + floats * indices[i] + 4, vertices + floats * indices[i + 1] + 4,
+                                       vertices + floats * indices[i + 2] + 4};
+            out.add_triangle(v, a, primitive_id, whole_outline);
+        }
+    };
+    for (std::size_t i = 0; i + 3 <= indices.size(); i += 3) {
+        const PreparedVertex* const ready[3] = {&prepared[indices[i]], &prepared[indices[i + 1]],
+                                                &prepared[indices[i + 2]]};
+        if (ready[0]->accepted && ready[1]->accepted && ready[2]->accepted) continue;
+        set_up_run(i);
+        const float* const corners[3] = {vertices + floats * indices[i], vertices + floats * indices[i + 1],
+                                         vertices + floats * indices[i + 2]};
+        clip_and_setup_prepared(corners, ready, stride, primitive_id, viewport, band, scratch, out, counters);
+        run = i + 3;
+    }
+    set_up_run(indices.size() - indices.size() % 3);
 }
 
 void clip_and_setup_triangle(const float* const (&vertices)[3], int stride, std::uint32_t primitive_id,

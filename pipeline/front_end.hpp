@@ -61,6 +61,18 @@ void clip_and_setup_prepared(const float* const (&vertices)[3], const PreparedVe
                              const raster::GuardBand& band, raster::ClipBuffer& scratch, raster::SetupBuffer& out,
                              FrontEndCounters& counters);
 
+/// Triangles `indices` (three a triangle) over `vertices` (`stride` floats each, the clip
+/// position first), whose vertices were prepared (prepare_vertex) and snapped once, index for
+/// index in `prepared` and `snapped`, all with the id `primitive_id`: the runs of triangles no
+/// clip plane cuts set up eight at a time (SetupBuffer::add_triangles), the others by
+/// clip_and_setup_prepared one by one, in their order. The same primitives as each triangle
+/// through clip_and_setup. `stride` within 4 .. raster::max_vertex_floats.
+void set_up_prepared_triangles(std::span<const std::uint32_t> indices, const float* vertices, int stride,
+                               const PreparedVertex* prepared, std::span<const raster::SnappedVertex> snapped,
+                               std::uint32_t primitive_id, const raster::Viewport& viewport,
+                               const raster::GuardBand& band, raster::ClipBuffer& scratch, raster::SetupBuffer& out,
+                               FrontEndCounters& counters);
+
 /// clip_and_setup for one triangle by way of prepare_vertex and clip_and_setup_prepared: a
 /// triangle no plane cuts (nearly all) is set up without the clipper's pass. The same primitives.
 void clip_and_setup_triangle(const float* const (&vertices)[3], int stride, std::uint32_t primitive_id,
@@ -84,6 +96,7 @@ struct FrontEndScratch {
     std::vector<std::byte> constants;   ///< one chunk's patch constants
     std::vector<std::byte> prepared;    ///< one patch's domain points prepared (PreparedVertex)
     std::vector<std::byte> snapped;     ///< the same points snapped (raster::SnappedVertex)
+    std::vector<std::byte> emitted_triangles;  ///< a geometry batch's triangles, as indices into `emitted`
 };
 
 /// Primitives a geometry-stage batch takes at most: the lane calls' outputs, waiting for setup
@@ -418,6 +431,32 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
                 const std::size_t n = std::min(batch, count - b);
                 run_geometry_stage(
                     lanes, shader, n, [&](std::size_t p, int j) -> const T& { return corner(b + p, j); }, emitted, sizes);
+                if constexpr (out_per == 3 && stride >= 4 && stride <= raster::max_vertex_floats) {
+                    // Each emitted vertex clip-tested, projected and snapped once, and the
+                    // triangles of consecutive primitives of one id set up together (eight at a
+                    // time where no plane cuts them), in their order.
+                    auto* const prepared = scratch_array<PreparedVertex>(scratch.prepared, n * capacity);
+                    auto* const snapped = scratch_array<raster::SnappedVertex>(scratch.snapped, n * capacity);
+                    auto* const order = scratch_array<std::uint32_t>(scratch.emitted_triangles, n * capacity);
+                    const float* const floats = reinterpret_cast<const float*>(emitted);
+                    for (std::size_t p = 0; p < n;) {
+                        const std::uint32_t id = id_of(b + p);
+                        std::size_t used = 0;
+                        for (; p < n && id_of(b + p) == id; ++p) {
+                            const std::size_t whole = sizes[p] - sizes[p] % 3;
+                            for (std::size_t v = p * capacity; v < p * capacity + whole; ++v) {
+                                prepared[v] = prepare_vertex(floats + v * std::size_t(stride), viewport, band);
+                                snapped[v] = raster::snap_vertex(prepared[v].screen);
+                                order[used++] = std::uint32_t(v);
+                            }
+                            chunk.geometry_out += whole / 3;
+                        }
+                        set_up_prepared_triangles(std::span<const std::uint32_t>(order, used), floats, stride, prepared,
+                                                  std::span<const raster::SnappedVertex>(snapped, n * capacity), id,
+                                                  viewport, band, scratch.clip, chunk.primitives, chunk.counters);
+                    }
+                    continue;
+                }
                 for (std::size_t p = 0; p < n; ++p) {
                     const Last* const list = emitted + p * capacity;
                     for (std::size_t v = 0; v + out_per <= sizes[p]; v += out_per) {
@@ -470,36 +509,18 @@ void run_front_end_chunk(LaneWidth lanes, const Shader& shader, const VOut* shad
             if constexpr (!HasGeometryStage<Shader> && std::is_same_v<DOut, Last>) {
                 if (k == 3 && stride >= 4 && stride <= raster::max_vertex_floats) {
                     // Each domain point clip-tested, projected and snapped once for the triangles
-                    // sharing it; the runs of triangles no clip plane cuts set up eight at a time,
-                    // the others clipped one by one, in their order.
+                    // sharing it.
                     PreparedVertex* prepared = scratch_array<PreparedVertex>(scratch.prepared, points.size());
                     auto* snapped = scratch_array<raster::SnappedVertex>(scratch.snapped, points.size());
                     for (std::size_t i = 0; i < points.size(); ++i) {
                         prepared[i] = prepare_vertex(reinterpret_cast<const float*>(&domain_out[i]), viewport, band);
                         snapped[i] = raster::snap_vertex(prepared[i].screen);
                     }
-                    const float* const attributes = reinterpret_cast<const float*>(domain_out) + 4;
-                    std::size_t run = 0;  // the first index of the run of unclipped triangles
-                    const auto set_up_run = [&](std::size_t end) {
-                        chunk.primitives.add_triangles(
-                            std::span<const raster::SnappedVertex>(snapped, points.size()),
-                            std::span<const std::uint32_t>(indices.data() + run, end - run), attributes,
-                            std::size_t(stride), std::uint32_t(p));
-                    };
-                    for (std::size_t i = 0; i + 3 <= indices.size(); i += 3) {
-                        const float* corners[3];
-                        const PreparedVertex* ready[3];
-                        for (std::size_t j = 0; j < 3; ++j) {
-                            corners[j] = reinterpret_cast<const float*>(&domain_out[indices[i + j]]);
-                            ready[j] = &prepared[indices[i + j]];
-                        }
-                        if (ready[0]->accepted && ready[1]->accepted && ready[2]->accepted) continue;
-                        set_up_run(i);
-                        clip_and_setup_prepared(corners, ready, stride, std::uint32_t(p), viewport, band, scratch.clip,
-                                                chunk.primitives, chunk.counters);
-                        run = i + 3;
-                    }
-                    set_up_run(indices.size() - indices.size() % 3);
+                    set_up_prepared_triangles(
+                        std::span<const std::uint32_t>(indices.data(), indices.size() - indices.size() % 3),
+                        reinterpret_cast<const float*>(domain_out), stride, prepared,
+                        std::span<const raster::SnappedVertex>(snapped, points.size()), std::uint32_t(p), viewport,
+                        band, scratch.clip, chunk.primitives, chunk.counters);
                     continue;
                 }
             }

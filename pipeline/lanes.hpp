@@ -92,6 +92,12 @@ struct alignas(4 * N) LaneMask {  // aligned as Lanes
     /// Bit i set where lane i is true.
     unsigned bits() const {
 #if defined(__SSE2__)
+        if constexpr (N == 16) {
+            // The lanes narrowed to bytes (one vpmovdb with AVX-512), then one pmovmskb: four
+            // movmskps take three extracts and three shifts besides.
+            typedef char Bytes __attribute__((vector_size(16)));
+            return unsigned(__builtin_ia32_pmovmskb128(__builtin_convertvector(v, Bytes)));
+        }
         // movmskps per four lanes (the sign bits): a chain of extracts and tests otherwise.
         unsigned b = 0;
         for (int g = 0; g < N / 4; ++g) {

@@ -220,3 +220,70 @@ TEST_CASE("clip_and_setup_prepared and clip_and_setup_triangle set up what clip_
     check_same(prepared, prepared_counts);
     check_same(triangle, triangle_counts);
 }
+
+TEST_CASE("set_up_prepared_triangles sets up what clip_and_setup sets up, in order, counters included", "[clipper]") {
+    // Indexed triangles over a pool of clip-space vertices of 4 + 2 floats: runs of triangles no
+    // plane cuts, long (set up in lanes) and short (one by one), between triangles that are
+    // clipped, clipped away or not finite, in solid and wireframe fill.
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const std::vector<std::array<float, 6>> pool = {
+        {0.1f, 0.2f, 0.5f, 1.0f, 1.0f, 2.0f},    {-0.5f, 0.4f, 0.2f, 1.0f, 3.0f, 4.0f},
+        {0.3f, -0.6f, 0.9f, 2.0f, 5.0f, 6.0f},   {-0.9f, -0.9f, 0.1f, 1.0f, 2.0f, 2.0f},
+        {0.9f, 0.8f, 0.99f, 1.0f, 3.0f, 3.0f},   {0.0f, 0.0f, -0.5f, 1.0f, 7.0f, 8.0f},  // 5: before the near plane
+        {0.1f, 0.1f, 0.5f, -1.0f, 4.0f, 5.0f},   {nan, 0.0f, 0.5f, 1.0f, 8.0f, 9.0f},  // 6: behind; 7: NaN
+        {-0.3f, 0.1f, -0.4f, 1.0f, 1.0f, 5.0f},  {0.4f, -0.2f, -0.1f, 1.0f, 6.0f, 2.0f}};  // before the near plane
+    std::vector<std::uint32_t> indices;
+    for (std::uint32_t t = 0; t < 240; ++t) {  // runs of 0 to 6 between, then 20 at the end
+        const std::uint32_t a = t % 5, b = (t / 5 + 1) % 5, c = (t / 25 + 2) % 5;
+        if (t < 220 && t % 11 == 10) {
+            indices.insert(indices.end(), {5, 8, 9});  // wholly before the near plane
+        } else {
+            indices.insert(indices.end(), {a, t < 220 && t % 7 == 6 ? 5 + t % 3 : b, c});
+        }
+    }
+    const raster::Viewport viewport{0.0f, 0.0f, 64.0f, 48.0f, 0.0f, 1.0f};
+    const raster::GuardBand band = raster::guard_band(viewport);
+    std::vector<pipeline::PreparedVertex> ready;
+    std::vector<raster::SnappedVertex> snapped;
+    for (const auto& v : pool) {
+        ready.push_back(pipeline::prepare_vertex(v.data(), viewport, band));
+        snapped.push_back(raster::snap_vertex(ready.back().screen));
+    }
+    for (const raster::FillMode fill : {raster::FillMode::Solid, raster::FillMode::Wireframe}) {
+        INFO("wireframe " << (fill == raster::FillMode::Wireframe));
+        raster::RasterizerState state;
+        state.cull = raster::CullMode::None;
+        state.fill = fill;
+        raster::SetupBuffer plain, batched;
+        plain.reset(2, raster::viewport_rect(viewport, 64, 48), state);
+        batched.reset(2, raster::viewport_rect(viewport, 64, 48), state);
+        pipeline::FrontEndCounters plain_counts, batched_counts;
+        raster::ClipBuffer scratch;
+        for (std::size_t i = 0; i < indices.size(); i += 3) {
+            const float* const corners[3] = {pool[indices[i]].data(), pool[indices[i + 1]].data(),
+                                             pool[indices[i + 2]].data()};
+            pipeline::clip_and_setup(std::span<const float* const>(corners), 6, 9u, viewport, band, scratch, plain,
+                                     plain_counts);
+        }
+        pipeline::set_up_prepared_triangles(indices, pool[0].data(), 6, ready.data(), snapped, 9u, viewport, band,
+                                            scratch, batched, batched_counts);
+        CHECK(plain_counts.non_finite > 0);
+        CHECK(plain_counts.clipped_away > 0);
+        CHECK(plain_counts.non_finite == batched_counts.non_finite);
+        CHECK(plain_counts.clipped_away == batched_counts.clipped_away);
+        REQUIRE(plain.primitives().size() > 100);
+        REQUIRE(plain.primitives().size() == batched.primitives().size());
+        CHECK(plain.stats().culled == batched.stats().culled);
+        for (std::size_t p = 0; p < plain.primitives().size(); ++p) {
+            const raster::PrimitiveSetup& a = plain.primitives()[p];
+            const raster::PrimitiveSetup& b = batched.primitives()[p];
+            INFO("primitive " << p);
+            CHECK(b.primitive_id == 9u);
+            CHECK(a.kind == b.kind);
+            CHECK((a.a == b.a && a.b == b.b && a.c == b.c && a.threshold == b.threshold));
+            CHECK((a.bounds.left == b.bounds.left && a.bounds.top == b.bounds.top && a.bounds.right == b.bounds.right &&
+                   a.bounds.bottom == b.bounds.bottom));
+            CHECK(std::memcmp(plain.planes(a), batched.planes(b), sizeof(float) * 3 * (2 + 2)) == 0);
+        }
+    }
+}
