@@ -1,6 +1,7 @@
 #include "raster/setup_buffer.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -14,6 +15,37 @@ namespace {
 bool culled(const RasterizerState& state, std::int64_t area2, bool& front) {
     front = (area2 > 0) != state.front_counter_clockwise;
     return area2 == 0 || (state.cull == CullMode::Back && !front) || (state.cull == CullMode::Front && front);
+}
+
+/// A triangle's planes of attributes 0 .. 4 floor(count / 4) into out, three floats each: (f0,
+/// f1 - f0, f2 - f0) of f_i = a_i[k] (Affine) or a_i[k] w_i, four attributes per step, the three
+/// rows interleaved by shuffles. Returns the attributes done.
+template <bool Affine>
+int triangle_planes(const float* a0, const float* a1, const float* a2, float w0, float w1, float w2, int count,
+                    float* out) {
+    typedef float Floats __attribute__((vector_size(16)));
+    int k = 0;
+    for (; k + 4 <= count; k += 4, out += 12) {
+        Floats f0, f1, f2;
+        std::memcpy(&f0, a0 + k, sizeof f0);
+        std::memcpy(&f1, a1 + k, sizeof f1);
+        std::memcpy(&f2, a2 + k, sizeof f2);
+        if constexpr (!Affine) {
+            f0 *= w0;
+            f1 *= w1;
+            f2 *= w2;
+        }
+        const Floats d1 = f1 - f0, d2 = f2 - f0;
+        const Floats low = __builtin_shufflevector(f0, d1, 0, 4, 1, 5), high = __builtin_shufflevector(f0, d1, 2, 6, 3, 7);
+        const Floats row0 = __builtin_shufflevector(low, d2, 0, 1, 4, 2);       // f0[0] d1[0] d2[0] f0[1]
+        const Floats mid = __builtin_shufflevector(low, d2, 3, 5, 0, 0);        // d1[1] d2[1]
+        const Floats row1 = __builtin_shufflevector(mid, high, 0, 1, 4, 5);     // d1[1] d2[1] f0[2] d1[2]
+        const Floats row2 = __builtin_shufflevector(high, d2, 6, 2, 3, 7);      // d2[2] f0[3] d1[3] d2[3]
+        std::memcpy(out, &row0, sizeof row0);
+        std::memcpy(out + 4, &row1, sizeof row1);
+        std::memcpy(out + 8, &row2, sizeof row2);
+    }
+    return k;
 }
 }  // namespace
 
@@ -47,7 +79,13 @@ void SetupBuffer::add_planes(PrimitiveSetup& s, const ScreenVertex* v, const flo
     plane(v[0].inv_w, v1.inv_w, v2.inv_w);
     const float* a1 = attributes[count > 1 ? 1 : 0];
     const float* a2 = attributes[count > 2 ? 2 : 0];
-    for (int k = 0; k < attribute_count_; ++k) {
+    int k = 0;
+    if (count == 3) {  // four attributes at a time, the same operations as plane()'s
+        k = s.affine ? triangle_planes<true>(attributes[0], a1, a2, v[0].inv_w, v1.inv_w, v2.inv_w, attribute_count_, out)
+                     : triangle_planes<false>(attributes[0], a1, a2, v[0].inv_w, v1.inv_w, v2.inv_w, attribute_count_, out);
+        out += 3 * k;
+    }
+    for (; k < attribute_count_; ++k) {
         if (s.affine) plane(attributes[0][k], a1[k], a2[k]);
         else plane(attributes[0][k] * v[0].inv_w, a1[k] * v1.inv_w, a2[k] * v2.inv_w);
     }
