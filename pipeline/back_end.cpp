@@ -13,9 +13,7 @@ inline std::uint64_t depth_only_kernel(const PipelineState& state, const RenderT
     std::uint64_t passed = 0;
     if (!primitives.empty()) depth.prefetch(rect);
     for (std::size_t p = 0; p < primitives.size(); ++p) {
-        if (p + detail::primitive_prefetch_distance < primitives.size()) {
-            detail::prefetch_primitive(primitives[p + detail::primitive_prefetch_distance]);
-        }
+        detail::prefetch_ahead(primitives, p);
         const raster::BinnedPrimitive& binned = primitives[p];
         const raster::PrimitiveSetup& prim = *binned.setup;
         const float* planes = binned.planes;

@@ -161,16 +161,19 @@ inline void TileDepth::prefetch(const raster::Rect& rect) const {
 }
 
 /// How many primitives ahead of the one rasterized a tile's loop requests setups and planes
-/// (prefetch_primitive).
+/// (prefetch_ahead).
 inline constexpr std::size_t primitive_prefetch_distance = 4;
 
-/// Requests binned primitive `p`'s setup (both of its cache lines) and the start of its planes
-/// before its turn: the front end set them up a whole draw earlier, so a tile's loop over
-/// small triangles otherwise waits on memory at each one's bounds and z plane.
-inline void prefetch_primitive(const raster::BinnedPrimitive& p) {
-    __builtin_prefetch(p.setup);
-    __builtin_prefetch(reinterpret_cast<const std::byte*>(p.setup) + 64);
-    __builtin_prefetch(p.planes);
+/// Requests the setup (both of its cache lines) and the start of the planes of the primitive
+/// primitive_prefetch_distance after `p` in a tile's `primitives`, where there is one, before
+/// its turn: the front end set them up a whole draw earlier, so a tile's loop over small
+/// triangles otherwise waits on memory at each one's bounds and z plane.
+inline void prefetch_ahead(std::span<const raster::BinnedPrimitive> primitives, std::size_t p) {
+    if (p + primitive_prefetch_distance >= primitives.size()) return;
+    const raster::BinnedPrimitive& ahead = primitives[p + primitive_prefetch_distance];
+    __builtin_prefetch(ahead.setup);
+    __builtin_prefetch(reinterpret_cast<const std::byte*>(ahead.setup) + 64);
+    __builtin_prefetch(ahead.planes);
 }
 
 /// The four lanes of plane `plane` (a + b l1 + c l2) of `planes` at a quad's barycentrics.
@@ -655,9 +658,7 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
         pixels_shaded += Kernel::template run<Shader, PixelIn, N>(shader, state, targets, depth, batch);
     };
     for (std::size_t p = 0; p < primitives.size(); ++p) {
-        if (p + detail::primitive_prefetch_distance < primitives.size()) {
-            detail::prefetch_primitive(primitives[p + detail::primitive_prefetch_distance]);
-        }
+        detail::prefetch_ahead(primitives, p);
         const raster::BinnedPrimitive& binned = primitives[p];
         const float* planes = binned.planes;
         // Small triangles pixel by pixel where four doubles are one register (SmallTriangles).

@@ -22,9 +22,6 @@ bool project_defined(const float* clip_position, const raster::Viewport& viewpor
 
 /// The edges a triangle that no plane cut has in the wireframe outline: all three.
 constexpr unsigned whole_outline = 7u;
-/// The shortest run of triangles set_up_prepared_triangles sets up in lanes (eight a call):
-/// shorter ones cost less one by one.
-constexpr std::size_t min_triangles_in_lanes = 4;
 }  // namespace
 
 PreparedVertex prepare_vertex(const float* clip_position, const raster::Viewport& viewport,
@@ -60,17 +57,7 @@ void set_up_prepared_triangles(std::span<const std::uint32_t> indices, const flo
     const std::size_t floats = std::size_t(stride);
     std::size_t run = 0;  // the first index of the run of unclipped triangles
     const auto set_up_run = [&](std::size_t end) {
-        if (end - run >= 3 * min_triangles_in_lanes) {
-            out.add_triangles(snapped, indices.subspan(run, end - run), vertices + 4, floats, primitive_id);
-            return;
-        }
-        for (std::size_t i = run; i < end; i += 3) {  // too few for the lanes (a billboard's two)
-            const raster::ScreenVertex v[3] = {prepared[indices[i]].screen, prepared[indices[i + 1]].screen,
-                                               prepared[indices[i + 2]].screen};
-            const float* const a[3] = {vertices + floats * indices[i] + 4, vertices + floats * indices[i + 1] + 4,
-                                       vertices + floats * indices[i + 2] + 4};
-            out.add_triangle(v, a, primitive_id, whole_outline);
-        }
+        out.add_triangles(snapped, indices.subspan(run, end - run), vertices + 4, floats, primitive_id);
     };
     for (std::size_t i = 0; i + 3 <= indices.size(); i += 3) {
         const PreparedVertex* const ready[3] = {&prepared[indices[i]], &prepared[indices[i + 1]],

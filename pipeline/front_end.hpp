@@ -94,8 +94,8 @@ struct FrontEndScratch {
     std::vector<std::byte> emitted;     ///< one batch's geometry-stage outputs (geometry_batch_bytes at most)
     std::vector<std::byte> hull_out;    ///< one chunk's hull-stage output patches
     std::vector<std::byte> constants;   ///< one chunk's patch constants
-    std::vector<std::byte> prepared;    ///< one patch's domain points prepared (PreparedVertex)
-    std::vector<std::byte> snapped;     ///< the same points snapped (raster::SnappedVertex)
+    std::vector<std::byte> prepared;    ///< one patch's domain points, or a geometry batch's vertices, prepared (PreparedVertex)
+    std::vector<std::byte> snapped;     ///< the same vertices snapped (raster::SnappedVertex)
     std::vector<std::byte> emitted_triangles;  ///< a geometry batch's triangles, as indices into `emitted`
 };
 
