@@ -3,7 +3,9 @@
 # peer (where its sources are beside the repository, ../shared/peer, or PEER_DIR), then runs
 # Tessera's BM_Frame/threads:T/dof:D and the peer (LP_NUM_THREADS=T) one after the other, ROUNDS
 # rounds (default 3), full and without depth of field, and prints the per-pass table (medians of
-# the rounds) with llvmpipe's time over Tessera's.
+# the rounds) with llvmpipe's time over Tessera's, and the CPUs' distance before each Tessera run
+# (BM_CoreToCoreLatency, one-way ns: on a virtual machine it moves with the hypervisor's
+# placement, and both renderers' 2-thread times with it).
 # usage: scripts/bench-vs-llvmpipe.sh [ROUNDS] [THREADS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +19,8 @@ sh "$peer_sources/build.sh" build/peer >/dev/null
 out=$(mktemp -d)
 for round in $(seq 1 "$rounds"); do
     for dof in 1 0; do
+        ./build/release/bench/tessera_bench --benchmark_filter='^BM_CoreToCoreLatency' --benchmark_format=json \
+            2>/dev/null >"$out/latency-$dof-$round.json"
         ./build/release/bench/tessera_bench --benchmark_filter="BM_Frame/threads:$threads/dof:$dof/" \
             --benchmark_format=json --benchmark_out="$out/tessera-$dof-$round.json" >/dev/null
         flag=$([[ $dof == 1 ]] && echo "" || echo "--no-dof")
@@ -39,6 +43,10 @@ def peer(dof, r):
     per = {m.group(1): float(m.group(2)) for m in re.finditer(r"^\s+\d (\w+)\s+([\d.]+)", text, re.M)}
     return frame, per
 print(f"1280 x 720, {threads} threads, medians of {rounds} rounds (ms; ratio = llvmpipe / Tessera)")
+latency = lambda dof, r: round(json.load(open(f"{out}/latency-{dof}-{r}.json"))["benchmarks"][0]["one_way_ns"])
+print("core to core before each Tessera run (one-way ns): full " +
+      ", ".join(str(latency(1, r)) for r in range(1, rounds + 1)) + "; no DoF " +
+      ", ".join(str(latency(0, r)) for r in range(1, rounds + 1)))
 print()
 print("| frame | renderer | frame | " + " | ".join(p for p, _, _ in passes) + " |")
 print("|---|---|---|" + "---|" * len(passes))
