@@ -657,6 +657,25 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
     const auto flush = [&] {
         pixels_shaded += Kernel::template run<Shader, PixelIn, N>(shader, state, targets, depth, batch);
     };
+    // A tile that one triangle covers whole, with no depth test (a full-screen pass): its quads
+    // straight into batches, without the rasterizer's coverage tests or early depth; the same
+    // quads and weights, so the same bits.
+    if (primitives.size() == 1 && !depth && (rect.left % 2) == 0 && (rect.top % 2) == 0 &&
+        raster::covers_rect(*primitives[0].setup, rect)) {
+        const raster::BinnedPrimitive& binned = primitives[0];
+        raster::rasterize_covered_rect(*binned.setup, rect, [&](const raster::QuadFragment& q) {
+            if (batch.count == quads) flush();
+            const int count = batch.count++;
+            batch.qx[count] = q.x;
+            batch.qy[count] = q.y;
+            batch.from[count] = &binned;
+            batch.mask |= q.mask << (4 * count);
+            std::memcpy(&batch.l1[count], q.l1.data(), sizeof batch.l1[count]);
+            std::memcpy(&batch.l2[count], q.l2.data(), sizeof batch.l2[count]);
+        });
+        if (batch.count > 0) flush();
+        return pixels_shaded;
+    }
     for (std::size_t p = 0; p < primitives.size(); ++p) {
         detail::prefetch_ahead(primitives, p);
         const raster::BinnedPrimitive& binned = primitives[p];

@@ -423,6 +423,53 @@ void rasterize_line(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
 
 }  // namespace detail
 
+/// Whether triangle s (s.kind == PrimitiveKind::Triangle) covers every pixel centre of r (not
+/// empty): each edge function, linear, passes its test at r's four corner pixels, and so at
+/// every pixel between them.
+inline bool covers_rect(const PrimitiveSetup& s, const Rect& r) {
+    if (s.kind != PrimitiveKind::Triangle || r.empty()) return false;
+    const Rect inside = intersect(s.bounds, r);
+    if (inside.left != r.left || inside.top != r.top || inside.right != r.right || inside.bottom != r.bottom) return false;
+    const std::int64_t xs[2] = {pixel_centre(r.left), pixel_centre(r.right - 1)};
+    const std::int64_t ys[2] = {pixel_centre(r.top), pixel_centre(r.bottom - 1)};
+    for (int e = 0; e < 3; ++e) {
+        for (const std::int64_t x : xs) {
+            for (const std::int64_t y : ys) {
+                if (!(s.a[std::size_t(e)] * x + s.b[std::size_t(e)] * y + s.c[std::size_t(e)] > s.threshold[std::size_t(e)])) {
+                    return false;
+                }
+            }
+        }
+    }
+    return true;
+}
+
+/// rasterize for a triangle that covers all of r (covers_rect; r.left and r.top even, as a
+/// tile's): every quad of r with the weights rasterize gives it, bit for bit (the exact edge
+/// values stepped in doubles, as there), rows of quads top to bottom, each left to right,
+/// without a coverage test. A full-screen pass's tiles take it.
+template <class Sink>
+void rasterize_covered_rect(const PrimitiveSetup& s, const Rect& r, Sink&& sink) {
+    const std::int64_t step = subpixel_one;
+    const double across1 = double(2 * step * s.a[1]), across2 = double(2 * step * s.a[2]);
+    const detail::weights_d4 lane1 = {0.0, double(step * s.a[1]), double(step * s.b[1]), double(step * (s.a[1] + s.b[1]))};
+    const detail::weights_d4 lane2 = {0.0, double(step * s.a[2]), double(step * s.b[2]), double(step * (s.a[2] + s.b[2]))};
+    for (int qy = r.top; qy < r.bottom; qy += 2) {
+        const std::int64_t py = pixel_centre(qy);
+        double e1 = double(s.a[1] * pixel_centre(r.left) + s.b[1] * py + s.c[1]);
+        double e2 = double(s.a[2] * pixel_centre(r.left) + s.b[2] * py + s.c[2]);
+        const unsigned rows = qy + 1 < r.bottom ? 15u : 3u;  // lanes 2, 3 are in row qy + 1
+        for (int qx = r.left; qx < r.right; qx += 2, e1 += across1, e2 += across2) {
+            QuadFragment q;
+            q.x = qx;
+            q.y = qy;
+            q.mask = qx + 1 < r.right ? rows : rows & 5u;  // lanes 1, 3 are in column qx + 1
+            detail::set_weights<detail::weights_f4>(q, lane1 + e1, lane2 + e2, s.inv_area2);
+            sink(q);
+        }
+    }
+}
+
 /// Calls sink(const QuadFragment&) for every quad of clip that the primitive covers: triangles
 /// in rows of 8 x 8 blocks, each row's quads a row of quads at a time across runs of up to 16
 /// blocks; lines along their major axis.

@@ -333,6 +333,58 @@ TEST_CASE("the small-triangle paths give the block paths' quads and rows, bit fo
     CHECK(rows_compared > 5000);
 }
 
+TEST_CASE("covers_rect says exactly when a triangle covers a whole rectangle; rasterize_covered_rect gives rasterize's quads, bit for bit", "[raster]") {
+    // Large triangles against small rectangles (even left and top, as tiles; odd widths and
+    // heights too), half of them with edges through pixel centres, where the top-left rule
+    // decides a corner.
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> coord(-60.0f, 160.0f);
+    std::uniform_int_distribution<int> corner(0, 40), extent(1, 21);
+    const raster::Rect clip{0, 0, 101, 93};
+    int covered = 0, not_covered = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        const bool grid = trial % 2 == 0;
+        const auto at = [&] {
+            const float x = coord(rng), y = coord(rng);
+            return grid ? raster::ScreenVertex{std::round(x) + 0.5f, std::round(y) + 0.5f, 0.5f, 1.0f}
+                        : raster::ScreenVertex{x, y, 0.5f, 1.0f};
+        };
+        const raster::ScreenVertex v0 = at(), v1 = at(), v2 = at();
+        const bool clockwise = raster::snapped_area2(v0, v1, v2) > 0;
+        const auto s = clockwise ? raster::setup_triangle(v0, v1, v2, clip, true)
+                                 : raster::setup_triangle(v0, v2, v1, clip, true);
+        if (!s) continue;
+        const int left = 2 * corner(rng), top = 2 * corner(rng);
+        const raster::Rect rect{left, top, left + extent(rng), top + extent(rng)};
+        std::map<std::pair<int, int>, raster::QuadFragment> quads;
+        int pixels = 0;
+        raster::rasterize(*s, rect, [&](const raster::QuadFragment& q) {
+            quads[{q.x, q.y}] = q;
+            pixels += std::popcount(q.mask);
+        });
+        const bool whole = pixels == (rect.right - rect.left) * (rect.bottom - rect.top);
+        INFO("trial " << trial);
+        REQUIRE(raster::covers_rect(*s, rect) == whole);
+        if (!whole) {
+            ++not_covered;
+            continue;
+        }
+        ++covered;
+        std::size_t seen = 0;
+        raster::rasterize_covered_rect(*s, rect, [&](const raster::QuadFragment& q) {
+            const auto it = quads.find({q.x, q.y});
+            REQUIRE(it != quads.end());
+            CHECK(q.mask == it->second.mask);
+            CHECK(std::memcmp(q.l1.data(), it->second.l1.data(), sizeof q.l1) == 0);
+            CHECK(std::memcmp(q.l2.data(), it->second.l2.data(), sizeof q.l2) == 0);
+            ++seen;
+        });
+        CHECK(seen == quads.size());
+    }
+    CHECK(covered > 300);
+    CHECK(not_covered > 300);
+}
+
 TEST_CASE("points cover the one pixel whose centre lies in their square", "[raster]") {
     auto state = test::counting_state(8, 8, pipeline::Topology::PointList);
     const std::vector<glm::vec2> points{{2.5f, 2.5f}, {4.0f, 4.0f}, {6.99f, 1.01f}};
