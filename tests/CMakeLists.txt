@@ -16,7 +16,9 @@ target_link_libraries(tessera_tests PRIVATE tessera_scene Catch2::Catch2 nlohman
 target_compile_definitions(tessera_tests PRIVATE
   TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TESSERA_BINARY="$<TARGET_FILE:tessera>")
 add_dependencies(tessera_tests tessera)
-catch_discover_tests(tessera_tests)
+# --warn NoTests: a CTest entry whose name matches no test case (a ';' in a name splits it in
+# CMake) fails instead of passing with nothing run.
+catch_discover_tests(tessera_tests EXTRA_ARGS --warn NoTests)
 add_subdirectory(compile_fail)
 add_subdirectory(peer)
 

@@ -28,7 +28,7 @@ TEST_CASE("saturate clamps to [0, 1] and takes NaN to 0", "[hlsl]") {
     CHECK(hl::saturate(glm::vec2(qnan, 1.0f)) == glm::vec2(0.0f, 1.0f));
 }
 
-TEST_CASE("fmod keeps the sign of x; frac is x - floor(x)", "[hlsl]") {
+TEST_CASE("fmod keeps the sign of x, frac is x - floor(x)", "[hlsl]") {
     CHECK(hl::fmod(5.5f, 2.0f) == 1.5f);
     CHECK(hl::fmod(-5.5f, 2.0f) == -1.5f);
     CHECK(hl::fmod(5.5f, -2.0f) == 1.5f);
@@ -118,7 +118,7 @@ TEST_CASE("clip_discards: any component below 0", "[hlsl]") {
     CHECK(pixel(0.5f).has_value());
 }
 
-TEST_CASE("mul(M, v) is M v (glm's M * v); mul(v, M) is v M (glm's v * M)", "[hlsl]") {
+TEST_CASE("mul(M, v) is M v (glm's M * v), mul(v, M) is v M (glm's v * M)", "[hlsl]") {
     // glm's matrices are column vectors' matrices: a translation sits in column 3.
     const glm::mat4 t = glm::translate(glm::mat4(1.0f), glm::vec3(1.0f, 2.0f, 3.0f));
     const glm::vec4 origin(0.0f, 0.0f, 0.0f, 1.0f);

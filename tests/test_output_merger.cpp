@@ -294,7 +294,7 @@ TEST_CASE("wireframe draws a triangle's edges as aliased lines", "[output-merger
     CHECK(test::cover_screen(12, 12, tri).at(3, 4) == 1);
 }
 
-TEST_CASE("UNORM8 conversion: NaN to 0, saturate, round half up; the packed form agrees", "[output-merger]") {
+TEST_CASE("UNORM8 conversion: NaN to 0, saturate, round half up, the packed form agrees", "[output-merger]") {
     const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
     CHECK(raster::float_to_unorm8(nan) == 0);
     CHECK(raster::float_to_unorm8(-inf) == 0);

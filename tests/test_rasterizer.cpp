@@ -333,7 +333,7 @@ TEST_CASE("the small-triangle paths give the block paths' quads and rows, bit fo
     CHECK(rows_compared > 5000);
 }
 
-TEST_CASE("covers_rect says exactly when a triangle covers a whole rectangle; rasterize_covered_rect gives rasterize's quads, bit for bit", "[raster]") {
+TEST_CASE("covers_rect says exactly when a triangle covers a whole rectangle, and rasterize_covered_rect gives rasterize's quads bit for bit", "[raster]") {
     // Large triangles against small rectangles (even left and top, as tiles; odd widths and
     // heights too), half of them with edges through pixel centres, where the top-left rule
     // decides a corner.

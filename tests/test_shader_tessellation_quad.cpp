@@ -144,7 +144,7 @@ TEST_CASE("TessellationQuadShader hull: a patch wholly outside the frustum gets 
     CHECK(stats.patches_culled == 1);
 }
 
-TEST_CASE("TessellationQuadShader domain: bilinear position, uv and normal; height added; Position3D in world space",
+TEST_CASE("TessellationQuadShader domain: bilinear position, uv and normal, height added, Position3D in world space",
           "[shaders]") {
     const raster::Surface heights = gradient_heightmap();
     TessellationQuadShader s;

@@ -500,7 +500,7 @@ TEST_CASE("sampling a depth surface returns the depth in x", "[texture]") {
     CHECK_VEC4(v.Load({1, 0, 0}), 0.75f, 0, 0, 1);
 }
 
-TEST_CASE("Load reads texels unfiltered; out of range gives 0", "[texture]") {
+TEST_CASE("Load reads texels unfiltered, out of range gives 0", "[texture]") {
     Texture2D t(row4());
     t.generate_mips();
     CHECK_VEC4(t.Load({1, 0, 0}), 2, 0, 0, 1);
