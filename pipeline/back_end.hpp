@@ -302,6 +302,18 @@ struct QuadBatch {
     Lanes<4> l1[quads], l2[quads];       ///< quad q's barycentrics (QuadFragment's)
     const raster::BinnedPrimitive* from[quads];  ///< quad q's primitive
 
+    /// Appends quad q of `binned` with the covered lanes `mask` (a batch with room for it).
+    void add(const raster::QuadFragment& q, const raster::BinnedPrimitive& binned, unsigned mask) noexcept {
+        qx[count] = q.x;
+        qy[count] = q.y;
+        from[count] = &binned;
+        mixed = mixed || binned.setup != from[0]->setup;
+        this->mask |= mask << (4 * count);
+        std::memcpy(&l1[count], q.l1.data(), sizeof l1[count]);
+        std::memcpy(&l2[count], q.l2.data(), sizeof l2[count]);
+        ++count;
+    }
+
     /// Fills the free slots with copies of quad 0: finite values, whose lanes are not covered.
     void fill_up() noexcept {
         for (int q = count; q < quads; ++q) {
@@ -665,13 +677,7 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
         const raster::BinnedPrimitive& binned = primitives[0];
         raster::rasterize_covered_rect(*binned.setup, rect, [&](const raster::QuadFragment& q) {
             if (batch.count == quads) flush();
-            const int count = batch.count++;
-            batch.qx[count] = q.x;
-            batch.qy[count] = q.y;
-            batch.from[count] = &binned;
-            batch.mask |= q.mask << (4 * count);
-            std::memcpy(&batch.l1[count], q.l1.data(), sizeof batch.l1[count]);
-            std::memcpy(&batch.l2[count], q.l2.data(), sizeof batch.l2[count]);
+            batch.add(q, binned, q.mask);
         });
         if (batch.count > 0) flush();
         return pixels_shaded;
@@ -707,14 +713,7 @@ std::uint64_t shade_tile_lanes(const Shader& shader, const PipelineState& state,
                 count = quads;
             }
             if (count == quads) flush();
-            batch.qx[count] = q.x;
-            batch.qy[count] = q.y;
-            batch.from[count] = &binned;
-            batch.mixed = batch.mixed || binned.setup != batch.from[0]->setup;
-            batch.mask |= m << (4 * count);
-            std::memcpy(&batch.l1[count], q.l1.data(), sizeof batch.l1[count]);
-            std::memcpy(&batch.l2[count], q.l2.data(), sizeof batch.l2[count]);
-            ++count;
+            batch.add(q, binned, m);
         });
     }
     if (batch.count > 0) flush();

@@ -275,16 +275,29 @@ void small_triangle_quads(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
     }
 }
 
+/// The steps of a triangle's edge functions 1 and 2 (those of the weights) over a row of quads,
+/// exact in doubles: from a quad's lane 0 to each of its lanes, and to the next quad's.
+struct QuadWeightSteps {
+    weights_d4 lane1, lane2;  ///< lane 0 to lanes 0 .. 3
+    double across1, across2;  ///< one quad to the next, two pixels on
+    explicit QuadWeightSteps(const PrimitiveSetup& s) {
+        const std::int64_t step = subpixel_one;
+        lane1 = weights_d4{0.0, double(step * s.a[1]), double(step * s.b[1]), double(step * (s.a[1] + s.b[1]))};
+        lane2 = weights_d4{0.0, double(step * s.a[2]), double(step * s.b[2]), double(step * (s.a[2] + s.b[2]))};
+        across1 = double(2 * step * s.a[1]);
+        across2 = double(2 * step * s.a[2]);
+    }
+};
+
 template <SmallTriangles Small, class Sink>
 void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
     // A run's quads go out a row of quads at a time across the run: a large triangle reads and
     // writes its targets' rows in long sequential stretches, which the hardware prefetcher
     // follows (an 8 x 8 block touches eight rows a pitch apart for two cache lines each).
     if (Small == SmallTriangles::pixels && small_triangle(r)) return small_triangle_quads(s, r, sink);
-    const std::int64_t step = subpixel_one;
-    const double across1 = double(2 * step * s.a[1]), across2 = double(2 * step * s.a[2]);
-    const weights_d4 lane1 = {0.0, double(step * s.a[1]), double(step * s.b[1]), double(step * (s.a[1] + s.b[1]))};
-    const weights_d4 lane2 = {0.0, double(step * s.a[2]), double(step * s.b[2]), double(step * (s.a[2] + s.b[2]))};
+    const QuadWeightSteps steps(s);
+    const weights_d4 lane1 = steps.lane1, lane2 = steps.lane2;
+    const double across1 = steps.across1, across2 = steps.across2;
     triangle_block_runs(s, r, [&](int by, int y0, int y1, int run, int run_end, const std::uint64_t* masks) {
         const int qx0 = std::max(run, r.left) & ~1;
         for (int qy = y0 & ~1; qy < y1; qy += 2) {
@@ -450,10 +463,9 @@ inline bool covers_rect(const PrimitiveSetup& s, const Rect& r) {
 /// without a coverage test. A full-screen pass's tiles take it.
 template <class Sink>
 void rasterize_covered_rect(const PrimitiveSetup& s, const Rect& r, Sink&& sink) {
-    const std::int64_t step = subpixel_one;
-    const double across1 = double(2 * step * s.a[1]), across2 = double(2 * step * s.a[2]);
-    const detail::weights_d4 lane1 = {0.0, double(step * s.a[1]), double(step * s.b[1]), double(step * (s.a[1] + s.b[1]))};
-    const detail::weights_d4 lane2 = {0.0, double(step * s.a[2]), double(step * s.b[2]), double(step * (s.a[2] + s.b[2]))};
+    const detail::QuadWeightSteps steps(s);
+    const detail::weights_d4 lane1 = steps.lane1, lane2 = steps.lane2;
+    const double across1 = steps.across1, across2 = steps.across2;
     for (int qy = r.top; qy < r.bottom; qy += 2) {
         const std::int64_t py = pixel_centre(qy);
         double e1 = double(s.a[1] * pixel_centre(r.left) + s.b[1] * py + s.c[1]);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <tuple>
@@ -24,6 +25,22 @@ using test::Coverage;
 using test::cover_screen;
 
 namespace {
+
+/// A random triangle with its corners drawn from `coord`, on the pixel grid where `grid` (x at a
+/// pixel centre, y as drawn rounded; or both at centres with `grid_y_centre`, so that edges run
+/// through centres and the top-left rule decides), set up clockwise in `clip`.
+template <class Rng, class Dist>
+std::optional<raster::PrimitiveSetup> random_setup(Rng& rng, Dist& coord, bool grid, bool grid_y_centre,
+                                                   const raster::Rect& clip) {
+    const auto at = [&] {
+        const float x = coord(rng), y = coord(rng);
+        return grid ? raster::ScreenVertex{std::round(x) + 0.5f, std::round(y) + (grid_y_centre ? 0.5f : 0.0f), 0.5f, 1.0f}
+                    : raster::ScreenVertex{x, y, 0.5f, 1.0f};
+    };
+    const raster::ScreenVertex v0 = at(), v1 = at(), v2 = at();
+    const bool clockwise = raster::snapped_area2(v0, v1, v2) > 0;
+    return clockwise ? raster::setup_triangle(v0, v1, v2, clip, true) : raster::setup_triangle(v0, v2, v1, clip, true);
+}
 
 std::set<std::pair<int, int>> covered_set(const Coverage& c) {
     std::set<std::pair<int, int>> s;
@@ -287,16 +304,7 @@ TEST_CASE("the small-triangle paths give the block paths' quads and rows, bit fo
     int quads_compared = 0, rows_compared = 0;
     for (int trial = 0; trial < 300; ++trial) {
         // Half the trials on the pixel grid (edges through centres: the top-left rule decides).
-        const bool grid = trial % 2 == 0;
-        const auto at = [&] {
-            const float x = coord(rng), y = coord(rng);
-            return grid ? raster::ScreenVertex{std::round(x) + 0.5f, std::round(y), 0.5f, 1.0f}
-                        : raster::ScreenVertex{x, y, 0.5f, 1.0f};
-        };
-        const raster::ScreenVertex v0 = at(), v1 = at(), v2 = at();
-        const bool clockwise = raster::snapped_area2(v0, v1, v2) > 0;
-        const auto s = clockwise ? raster::setup_triangle(v0, v1, v2, clip, true)
-                                 : raster::setup_triangle(v0, v2, v1, clip, true);
+        const auto s = random_setup(rng, coord, trial % 2 == 0, false, clip);
         if (!s) continue;
         const raster::Rect r = raster::intersect(s->bounds, clip);
         if (raster::detail::small_triangle(r)) continue;
@@ -343,16 +351,7 @@ TEST_CASE("covers_rect says exactly when a triangle covers a whole rectangle, an
     const raster::Rect clip{0, 0, 101, 93};
     int covered = 0, not_covered = 0;
     for (int trial = 0; trial < 3000; ++trial) {
-        const bool grid = trial % 2 == 0;
-        const auto at = [&] {
-            const float x = coord(rng), y = coord(rng);
-            return grid ? raster::ScreenVertex{std::round(x) + 0.5f, std::round(y) + 0.5f, 0.5f, 1.0f}
-                        : raster::ScreenVertex{x, y, 0.5f, 1.0f};
-        };
-        const raster::ScreenVertex v0 = at(), v1 = at(), v2 = at();
-        const bool clockwise = raster::snapped_area2(v0, v1, v2) > 0;
-        const auto s = clockwise ? raster::setup_triangle(v0, v1, v2, clip, true)
-                                 : raster::setup_triangle(v0, v2, v1, clip, true);
+        const auto s = random_setup(rng, coord, trial % 2 == 0, true, clip);
         if (!s) continue;
         const int left = 2 * corner(rng), top = 2 * corner(rng);
         const raster::Rect rect{left, top, left + extent(rng), top + extent(rng)};
