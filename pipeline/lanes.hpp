@@ -116,11 +116,11 @@ struct alignas(4 * N) LaneMask {  // aligned as Lanes
 
     /// True in lane i where bit i of `bits` is set: bits()'s inverse.
     static LaneMask from_bits(unsigned bits) {
-        std::int32_t lane[N];
-        for (int i = 0; i < N; ++i) lane[i] = (bits >> i) & 1u ? -1 : 0;
-        LaneMask m;
-        std::memcpy(&m.v, lane, sizeof lane);
-        return m;
+        // Lane i tests bit i of a broadcast (a compare, or one instruction with AVX-512); a
+        // loop over lanes builds the vector one insert at a time.
+        Vector bit;
+        for (int i = 0; i < N; ++i) bit[i] = std::int32_t(1u << i);
+        return {((Vector{} + std::int32_t(bits)) & bit) != 0};
     }
 
 private:
@@ -218,21 +218,27 @@ inline constexpr int lane_count = 1;
 template <int N>
 inline constexpr int lane_count<Lanes<N>> = N;
 
-/// The lanes where `src func dst` holds, as bits: raster::compare lane by lane (a NaN passes
-/// NotEqual and Always only). The depth test's and the comparison sampler's.
+/// The lanes where `src func dst` holds: raster::compare lane by lane (a NaN passes NotEqual
+/// and Always only). The comparison sampler's, and compare_bits'.
+template <int N>
+inline LaneMask<N> compare_mask(raster::Comparison func, Lanes<N> src, Lanes<N> dst) {
+    switch (func) {
+    case raster::Comparison::Never: break;
+    case raster::Comparison::Less: return src < dst;
+    case raster::Comparison::Equal: return src == dst;
+    case raster::Comparison::LessEqual: return src <= dst;
+    case raster::Comparison::Greater: return src > dst;
+    case raster::Comparison::NotEqual: return src != dst;
+    case raster::Comparison::GreaterEqual: return src >= dst;
+    case raster::Comparison::Always: return {typename LaneMask<N>::Vector{} - 1};
+    }
+    return {typename LaneMask<N>::Vector{}};
+}
+
+/// compare_mask as bits: the depth test's.
 template <int N>
 inline unsigned compare_bits(raster::Comparison func, Lanes<N> src, Lanes<N> dst) {
-    switch (func) {
-    case raster::Comparison::Never: return 0;
-    case raster::Comparison::Less: return (src < dst).bits();
-    case raster::Comparison::Equal: return (src == dst).bits();
-    case raster::Comparison::LessEqual: return (src <= dst).bits();
-    case raster::Comparison::Greater: return (src > dst).bits();
-    case raster::Comparison::NotEqual: return (src != dst).bits();
-    case raster::Comparison::GreaterEqual: return (src >= dst).bits();
-    case raster::Comparison::Always: return (1u << N) - 1u;
-    }
-    return 0;
+    return compare_mask(func, src, dst).bits();
 }
 
 /// The mask type of a lane type: bool for float, LaneMask<N> for Lanes<N>.

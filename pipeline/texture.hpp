@@ -482,6 +482,30 @@ inline typename LaneMask<N>::Vector gather_words(const std::byte* base, typename
     return words;
 }
 
+/// The 32-bit words at `base` + 4 index and the words after them, one pair per lane: two
+/// gather_words of texels side by side, in half the loads (eight bytes a lane).
+template <int N>
+inline void gather_word_pairs(const std::byte* base, typename LaneMask<N>::Vector index,
+                              typename LaneMask<N>::Vector& first, typename LaneMask<N>::Vector& second) noexcept {
+    typedef long long Pairs __attribute__((vector_size(16)));  // two lanes' pairs
+    std::int32_t at[N];  // read as an array (see LaneMask::lanes)
+    std::memcpy(at, &index, sizeof at);
+    Lanes<4> low[N / 4], high[N / 4];
+    for (int g = 0; g < N / 4; ++g) {
+        long long pair[4];
+        for (int i = 0; i < 4; ++i) std::memcpy(&pair[i], base + std::size_t(at[4 * g + i]) * 4, 8);
+        const Pairs a = {pair[0], pair[1]}, b = {pair[2], pair[3]};
+        Lanes<4>::Vector wa, wb;  // the words, as floats' bits: shuffled, never computed with
+        std::memcpy(&wa, &a, sizeof wa);
+        std::memcpy(&wb, &b, sizeof wb);
+        low[g] = Lanes<4>(__builtin_shufflevector(wa, wb, 0, 2, 4, 6));
+        high[g] = Lanes<4>(__builtin_shufflevector(wa, wb, 1, 3, 5, 7));
+    }
+    const Lanes<N> l = join_quads<N>(low), h = join_quads<N>(high);
+    std::memcpy(&first, &l.v, sizeof first);
+    std::memcpy(&second, &h.v, sizeof second);
+}
+
 /// Whether 16 texel indices are four quads side by side, two rows of eight texels of a level
 /// `width` wide (lane 4q + j at index[0] + 2q + (j & 1) + width (j >> 1)): a point sample at the
 /// pixels of a full-screen pass, whose two rows of texels are then loaded whole.
@@ -695,7 +719,7 @@ inline Lanes<N> compare_samples_clamp(const raster::Surface& level, const LaneVe
     const int width = level.width(), height = level.height();
     const auto compare_at = [&](Ints index) {  // 1 where `reference func texel`, else 0
         const F texel = gather_texels<N>(level, index).x;
-        return select(LaneMask<N>::from_bits(compare_bits(func, reference, texel)), F(1.0f), F(0.0f));
+        return select(compare_mask(func, reference, texel), F(1.0f), F(0.0f));
     };
     if constexpr (!Linear) {
         return compare_at(point_texels<TextureAddressMode::Clamp>(uv.y, height) * width +
@@ -742,16 +766,17 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
     const Ints level_b = level_a - (w1 != F(0.0f)).v;  // the next level where it is blended (true is -1)
     const LaneVec<2, F> r = reduce_range_lanes<Mode>(uv);
     // One level's bilinear filter (spec 7.18.8, LevelFilter::bilinear): texels floor(s) and
-    // floor(s) + 1 of s = u * size - 0.5, weighted 1 - frac(s) and frac(s). fetch(index)
-    // reads the texels' words at indices y * width + x.
+    // floor(s) + 1 of s = u * size - 0.5, weighted 1 - frac(s) and frac(s). fetch(u, v, width,
+    // words) reads the four texels' words, in the order of `weight`.
     const auto bilinear = [&](Ints width, Ints height, auto fetch) {
         const BilinearAxis<N> u = bilinear_axis<Mode, N>(r[0], width), v = bilinear_axis<Mode, N>(r[1], height);
         const F wu0 = 1.0f - u.frac, wv0 = 1.0f - v.frac, wu1 = u.frac, wv1 = v.frac;
         const F weight[4] = {wu0 * wv0, wu0 * wv1, wu1 * wv0, wu1 * wv1};  // (x0,y0) (x0,y1) (x1,y0) (x1,y1)
-        const Ints index[4] = {v.t0 * width + u.t0, v.t1 * width + u.t0, v.t0 * width + u.t1, v.t1 * width + u.t1};
+        Ints words[4];
+        fetch(u, v, width, words);
         LaneVec<4, F> out;
         for (int k = 0; k < 4; ++k) {
-            const Ints word = fetch(index[k]);
+            const Ints word = words[k];
             for (int c = 0; c < 4; ++c) {  // unorm8_to_float, then the weighted sum in the kernel's order
                 const F texel = to_float((word >> (8 * c)) & 255) * (1.0f / 255.0f);
                 out[c] = k == 0 ? texel * weight[0] : out[c] + texel * weight[k];
@@ -776,7 +801,19 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
         const raster::Surface& a = levels[std::size_t(first)];
         const auto one_level = [&](const raster::Surface& s) {
             const std::byte* base = s.bytes().data();
-            return bilinear(Ints{} + s.width(), Ints{} + s.height(), [&](Ints i) { return gather_words<N>(base, i); });
+            const auto fetch = [&](const BilinearAxis<N>& u, const BilinearAxis<N>& v, Ints width, Ints (&words)[4]) {
+                const Ints row0 = v.t0 * width, row1 = v.t1 * width;
+                if (LaneMask<N>{u.t1 == u.t0 + 1}.bits() == full) {  // no lane wraps or clamps across
+                    gather_word_pairs<N>(base, row0 + u.t0, words[0], words[2]);
+                    gather_word_pairs<N>(base, row1 + u.t0, words[1], words[3]);
+                } else {
+                    words[0] = gather_words<N>(base, row0 + u.t0);
+                    words[1] = gather_words<N>(base, row1 + u.t0);
+                    words[2] = gather_words<N>(base, row0 + u.t1);
+                    words[3] = gather_words<N>(base, row1 + u.t1);
+                }
+            };
+            return bilinear(Ints{} + s.width(), Ints{} + s.height(), fetch);
         };
         const LaneVec<4, F> out_a = one_level(a);
         if (!any(blend)) return out_a;
@@ -799,13 +836,19 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
     const auto lane_levels = [&](int l) {
         Ints n[2];
         for (int c = 0; c < 2; ++c) std::memcpy(&n[c], size[2 * l + c], sizeof n[c]);
-        return bilinear(n[0], n[1], [&](Ints index) {
+        const auto fetch_one = [&](Ints index) {
             std::int32_t at[N], word[N];
             std::memcpy(at, &index, sizeof at);
             for (int i = 0; i < N; ++i) std::memcpy(&word[i], base[l][i] + std::size_t(at[i]) * 4, 4);
             Ints w;
             std::memcpy(&w, word, sizeof w);
             return w;
+        };
+        return bilinear(n[0], n[1], [&](const BilinearAxis<N>& u, const BilinearAxis<N>& v, Ints width, Ints (&words)[4]) {
+            words[0] = fetch_one(v.t0 * width + u.t0);
+            words[1] = fetch_one(v.t1 * width + u.t0);
+            words[2] = fetch_one(v.t0 * width + u.t1);
+            words[3] = fetch_one(v.t1 * width + u.t1);
         });
     };
     const LaneVec<4, F> out_a = lane_levels(0);

@@ -145,6 +145,12 @@ TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sam
     const int shared = GENERATE(0, 1, 2);
     INFO("shared derivatives " << shared);
     const int outlier = shared == 2 ? N - 1 : -1;
+    // Coordinates anywhere (lanes clamp and wrap at the edges, one is NaN), or all well inside
+    // the level, where a bilinear footprint's two texels of a row are side by side in every lane
+    // (the trilinear filter reads them as pairs).
+    const bool inside = GENERATE(false, true);
+    INFO("inside " << inside);
+    const float low = inside ? 0.2f : -1.5f, high = inside ? 0.8f : 2.5f;
     // SampleLevel magnified, or minified (one level: level 0 by the min filter; a chain: past it).
     const float lod = spread > 1.0f ? 1.3f : 0.0f;
     const raster::Surface level = pattern(13, 7, format);
@@ -160,8 +166,8 @@ TEMPLATE_TEST_CASE_SIG("Texture sampling on lanes: each lane is the one-lane sam
             for (const pipeline::TextureView view : {pipeline::TextureView(level), pipeline::TextureView(mipped)}) {
                 LaneVec<2, Lanes<N>> uv, dx, dy;
                 for (int i = 0; i < N; ++i) {
-                    uv.x[i] = f.next(-1.5f, 2.5f);
-                    uv.y[i] = i == 3 ? std::numeric_limits<float>::quiet_NaN() : f.next(-1.5f, 2.5f);
+                    uv.x[i] = f.next(low, high);
+                    uv.y[i] = i == 3 && !inside ? std::numeric_limits<float>::quiet_NaN() : f.next(low, high);
                     dx.x[i] = f.next(-spread, spread);
                     dx.y[i] = f.next(-spread, spread);
                     dy.x[i] = f.next(-spread, spread);
