@@ -116,8 +116,8 @@ struct alignas(4 * N) LaneMask {  // aligned as Lanes
 
     /// True in lane i where bit i of `bits` is set: bits()'s inverse.
     static LaneMask from_bits(unsigned bits) {
-        // Lane i tests bit i of a broadcast (a broadcast, an and and a compare); a loop over the
-        // lanes built the vector one insert at a time.
+        // Lane i tests bit i of the broadcast bits: a broadcast, an and and a compare, where a
+        // loop over the lanes built the vector one insert at a time.
         Vector bit;
         for (int i = 0; i < N; ++i) bit[i] = std::int32_t(1u << i);
         return {((Vector{} + std::int32_t(bits)) & bit) != 0};

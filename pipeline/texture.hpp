@@ -766,14 +766,15 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
     const Ints level_b = level_a - (w1 != F(0.0f)).v;  // the next level where it is blended (true is -1)
     const LaneVec<2, F> r = reduce_range_lanes<Mode>(uv);
     // One level's bilinear filter (spec 7.18.8, LevelFilter::bilinear): texels floor(s) and
-    // floor(s) + 1 of s = u * size - 0.5, weighted 1 - frac(s) and frac(s). fetch(u, v, width,
-    // words) reads the four texels' words, in the order of `weight`.
+    // floor(s) + 1 of s = u * size - 0.5, weighted 1 - frac(s) and frac(s). fetch(index, u,
+    // words) reads the words of the four texels at indices y * width + x.
     const auto bilinear = [&](Ints width, Ints height, auto fetch) {
         const BilinearAxis<N> u = bilinear_axis<Mode, N>(r[0], width), v = bilinear_axis<Mode, N>(r[1], height);
         const F wu0 = 1.0f - u.frac, wv0 = 1.0f - v.frac, wu1 = u.frac, wv1 = v.frac;
         const F weight[4] = {wu0 * wv0, wu0 * wv1, wu1 * wv0, wu1 * wv1};  // (x0,y0) (x0,y1) (x1,y0) (x1,y1)
+        const Ints index[4] = {v.t0 * width + u.t0, v.t1 * width + u.t0, v.t0 * width + u.t1, v.t1 * width + u.t1};
         Ints words[4];
-        fetch(u, v, width, words);
+        fetch(index, u, words);
         LaneVec<4, F> out;
         for (int k = 0; k < 4; ++k) {
             const Ints word = words[k];
@@ -801,16 +802,12 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
         const raster::Surface& a = levels[std::size_t(first)];
         const auto one_level = [&](const raster::Surface& s) {
             const std::byte* base = s.bytes().data();
-            const auto fetch = [&](const BilinearAxis<N>& u, const BilinearAxis<N>& v, Ints width, Ints (&words)[4]) {
-                const Ints row0 = v.t0 * width, row1 = v.t1 * width;
+            const auto fetch = [&](const Ints (&index)[4], const BilinearAxis<N>& u, Ints (&words)[4]) {
                 if (LaneMask<N>{u.t1 == u.t0 + 1}.bits() == full) {  // no lane wraps or clamps across
-                    gather_word_pairs<N>(base, row0 + u.t0, words[0], words[2]);
-                    gather_word_pairs<N>(base, row1 + u.t0, words[1], words[3]);
+                    gather_word_pairs<N>(base, index[0], words[0], words[2]);
+                    gather_word_pairs<N>(base, index[1], words[1], words[3]);
                 } else {
-                    words[0] = gather_words<N>(base, row0 + u.t0);
-                    words[1] = gather_words<N>(base, row1 + u.t0);
-                    words[2] = gather_words<N>(base, row0 + u.t1);
-                    words[3] = gather_words<N>(base, row1 + u.t1);
+                    for (int k = 0; k < 4; ++k) words[k] = gather_words<N>(base, index[k]);
                 }
             };
             return bilinear(Ints{} + s.width(), Ints{} + s.height(), fetch);
@@ -844,11 +841,8 @@ inline LaneVec<4, Lanes<N>> trilinear_samples(TextureView tex, const LaneVec<2, 
             std::memcpy(&w, word, sizeof w);
             return w;
         };
-        return bilinear(n[0], n[1], [&](const BilinearAxis<N>& u, const BilinearAxis<N>& v, Ints width, Ints (&words)[4]) {
-            words[0] = fetch_one(v.t0 * width + u.t0);
-            words[1] = fetch_one(v.t1 * width + u.t0);
-            words[2] = fetch_one(v.t0 * width + u.t1);
-            words[3] = fetch_one(v.t1 * width + u.t1);
+        return bilinear(n[0], n[1], [&](const Ints (&index)[4], const BilinearAxis<N>&, Ints (&words)[4]) {
+            for (int k = 0; k < 4; ++k) words[k] = fetch_one(index[k]);
         });
     };
     const LaneVec<4, F> out_a = lane_levels(0);

@@ -296,15 +296,13 @@ void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
     // follows (an 8 x 8 block touches eight rows a pitch apart for two cache lines each).
     if (Small == SmallTriangles::pixels && small_triangle(r)) return small_triangle_quads(s, r, sink);
     const QuadWeightSteps steps(s);
-    const weights_d4 lane1 = steps.lane1, lane2 = steps.lane2;
-    const double across1 = steps.across1, across2 = steps.across2;
     triangle_block_runs(s, r, [&](int by, int y0, int y1, int run, int run_end, const std::uint64_t* masks) {
         const int qx0 = std::max(run, r.left) & ~1;
         for (int qy = y0 & ~1; qy < y1; qy += 2) {
             const std::int64_t py = pixel_centre(by + qy);
             double e1 = double(s.a[1] * pixel_centre(qx0) + s.b[1] * py + s.c[1]);
             double e2 = double(s.a[2] * pixel_centre(qx0) + s.b[2] * py + s.c[2]);
-            for (int x = qx0; x < run_end; x += 2, e1 += across1, e2 += across2) {
+            for (int x = qx0; x < run_end; x += 2, e1 += steps.across1, e2 += steps.across2) {
                 const std::uint64_t mask = masks[(x - run) / block_size];
                 const int qx = x & (block_size - 1);
                 const unsigned qmask = unsigned((mask >> (qy * 8 + qx)) & 3u) |
@@ -314,7 +312,7 @@ void rasterize_triangle(const PrimitiveSetup& s, const Rect& r, Sink& sink) {
                 q.x = x;
                 q.y = by + qy;
                 q.mask = qmask;
-                set_weights<weights_f4>(q, lane1 + e1, lane2 + e2, s.inv_area2);
+                set_weights<weights_f4>(q, steps.lane1 + e1, steps.lane2 + e2, s.inv_area2);
                 sink(q);
             }
         }
@@ -464,19 +462,17 @@ inline bool covers_rect(const PrimitiveSetup& s, const Rect& r) {
 template <class Sink>
 void rasterize_covered_rect(const PrimitiveSetup& s, const Rect& r, Sink&& sink) {
     const detail::QuadWeightSteps steps(s);
-    const detail::weights_d4 lane1 = steps.lane1, lane2 = steps.lane2;
-    const double across1 = steps.across1, across2 = steps.across2;
     for (int qy = r.top; qy < r.bottom; qy += 2) {
         const std::int64_t py = pixel_centre(qy);
         double e1 = double(s.a[1] * pixel_centre(r.left) + s.b[1] * py + s.c[1]);
         double e2 = double(s.a[2] * pixel_centre(r.left) + s.b[2] * py + s.c[2]);
         const unsigned rows = qy + 1 < r.bottom ? 15u : 3u;  // lanes 2, 3 are in row qy + 1
-        for (int qx = r.left; qx < r.right; qx += 2, e1 += across1, e2 += across2) {
+        for (int qx = r.left; qx < r.right; qx += 2, e1 += steps.across1, e2 += steps.across2) {
             QuadFragment q;
             q.x = qx;
             q.y = qy;
             q.mask = qx + 1 < r.right ? rows : rows & 5u;  // lanes 1, 3 are in column qx + 1
-            detail::set_weights<detail::weights_f4>(q, lane1 + e1, lane2 + e2, s.inv_area2);
+            detail::set_weights<detail::weights_f4>(q, steps.lane1 + e1, steps.lane2 + e2, s.inv_area2);
             sink(q);
         }
     }
